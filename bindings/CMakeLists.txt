@@ -1,0 +1,25 @@
+# The Lua bindings are compiled once as objects and used twice:
+#  - the module scc.so that a stock lua5.4 loads with require "scc". It must NOT link liblua:
+#    Debian's interpreter exports its own Lua core, and two cores in one process break.
+#  - the sccflow program, which links liblua itself.
+file(GLOB SCC_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(scc_lua_objects OBJECT ${SCC_BINDING_SOURCES})
+target_include_directories(scc_lua_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${LUA_INCLUDE_DIR})
+target_link_libraries(scc_lua_objects PUBLIC scc::engine scc::geometry PRIVATE scc_build_flags)
+target_compile_definitions(scc_lua_objects PRIVATE SCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SCC_VERSION="${PROJECT_VERSION}")
+
+add_library(scc MODULE $<TARGET_OBJECTS:scc_lua_objects>)
+set_target_properties(scc PROPERTIES PREFIX "" OUTPUT_NAME scc LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(scc PRIVATE scc::engine scc::geometry scc_build_flags)
+if(NOT SCC_SANITIZE)
+  # Lua symbols stay undefined and resolve against the interpreter that loads the module.
+  target_link_options(scc PRIVATE -Wl,--allow-shlib-undefined)
+endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/sccflow.cpp)
+add_executable(sccflow cli/sccflow.cpp $<TARGET_OBJECTS:scc_lua_objects>)
+target_include_directories(sccflow PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${LUA_INCLUDE_DIR})
+target_link_libraries(sccflow PRIVATE scc::engine scc::geometry ${LUA_LIBRARIES} scc_build_flags)
+target_compile_definitions(sccflow PRIVATE SCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(sccflow PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endif()

@@ -1,0 +1,126 @@
+#pragma once
+// Small helpers shared by the binding files: reading Lua definition tables into C++ values with
+// errors that name the function, the key and what was expected, userdata with named metatables,
+// and turning C++ exceptions into Lua errors safely.
+//
+// Error format (every helper): "<fname>: <key>: expected <what>, got <value or type>", raised with
+// the script position in front (luaL_where), e.g.
+//   scc.geometry.box: min: expected a table of 2 or 3 numbers, got string
+//   scc.geometry.cylinder: radius: expected > 0, got -1
+// Lua errors long-jump (Debian's Lua is C-built): no helper that may raise is called while a C++
+// object with a destructor that matters lives in the same frame; see protect().
+#include <lua.hpp>
+
+#include <cmath>
+#include <initializer_list>
+#include <new>
+#include <string>
+#include <utility>
+
+#include "scc/core/types.hpp"
+
+namespace scc::lua {
+
+// Allowed values of a number: [lo, hi], each end open or closed. Message text comes from it.
+struct Range {
+  double lo = -HUGE_VAL, hi = HUGE_VAL;
+  bool lo_open = false, hi_open = false;
+  static Range any() { return {}; }
+  static Range positive() { return {0, HUGE_VAL, true, false}; }        // "> 0"
+  static Range at_least(double v) { return {v, HUGE_VAL, false, false}; } // ">= v"
+  static Range above(double v) { return {v, HUGE_VAL, true, false}; }     // "> v"
+  static Range closed(double a, double b) { return {a, b, false, false}; } // "in [a, b]"
+  bool contains(double v) const;
+  std::string describe() const;  // "> 0", ">= 1", "in [0, 1]", "in (0, 1]"
+};
+
+// Raises "<fname>: <key>: expected <expectation>, got <got>". Never returns.
+[[noreturn]] void field_error(lua_State* L, const char* fname, const char* key, const char* expectation,
+                              const char* got);
+// Same, with `got` = the Lua type name of the value at `idx`.
+[[noreturn]] void type_error(lua_State* L, const char* fname, const char* key, const char* expectation,
+                             int idx);
+// Raises "<fname>: <message>". Never returns.
+[[noreturn]] void raise(lua_State* L, const char* fname, const char* message);
+
+// Argument `idx` must be a table whose keys are all strings from `allowed` (catches typos):
+// "<fname>: unknown key 'radus' (allowed: a, b, radius)". Also raises if the argument is not a table.
+void check_def_table(lua_State* L, int idx, const char* fname, std::initializer_list<const char*> allowed);
+// True if t[key] (t at idx) is not nil.
+bool has_field(lua_State* L, int idx, const char* key);
+
+// Fields of the table at `idx`. get_*: optional (nil gives the default); need_*: required
+// ("<fname>: <key>: expected a number, got nil").
+double get_number(lua_State* L, int idx, const char* fname, const char* key, double def,
+                  Range range = Range::any());
+double need_number(lua_State* L, int idx, const char* fname, const char* key, Range range = Range::any());
+long get_integer(lua_State* L, int idx, const char* fname, const char* key, long def,
+                 Range range = Range::any());
+long need_integer(lua_State* L, int idx, const char* fname, const char* key, Range range = Range::any());
+bool get_bool(lua_State* L, int idx, const char* fname, const char* key, bool def);
+// `choices` empty = any string; else one of them ("expected one of "cg", "cholmod", got "x"").
+std::string get_string(lua_State* L, int idx, const char* fname, const char* key, const std::string& def,
+                       std::initializer_list<const char*> choices = {});
+std::string need_string(lua_State* L, int idx, const char* fname, const char* key,
+                        std::initializer_list<const char*> choices = {});
+// A vector as a table of 2 or 3 numbers ({x, y} gives z = `z2d`). `count`, if given, receives 2 or 3.
+Vec3 get_vec3(lua_State* L, int idx, const char* fname, const char* key, const Vec3& def, int* count = nullptr,
+              double z2d = 0);
+Vec3 need_vec3(lua_State* L, int idx, const char* fname, const char* key, int* count = nullptr, double z2d = 0);
+// The value at stack index `idx` itself (not a field) as a vector; `key` only names it in errors.
+Vec3 to_vec3(lua_State* L, int idx, const char* fname, const char* key, int* count = nullptr, double z2d = 0);
+
+// Pushes {x, y, z} (or {x, y} if n == 2).
+void push_vec3(lua_State* L, const Vec3& v, int n = 3);
+// Pushes {min = {...}, max = {...}}.
+void push_aabb(lua_State* L, const Aabb& box, int n = 3);
+
+// ---- userdata holding a C++ value, with a named metatable -------------------------------------
+// The metatable must exist (luaL_newmetatable at module load). __gc should call destroy_udata<T>.
+template <class T>
+T* push_udata(lua_State* L, const char* metatable, T value) {
+  void* mem = lua_newuserdatauv(L, sizeof(T), 0);
+  T* obj = new (mem) T(std::move(value));
+  luaL_setmetatable(L, metatable);
+  return obj;
+}
+template <class T>
+T& check_udata(lua_State* L, int idx, const char* metatable) {
+  return *static_cast<T*>(luaL_checkudata(L, idx, metatable));
+}
+template <class T>
+T* test_udata(lua_State* L, int idx, const char* metatable) {
+  return static_cast<T*>(luaL_testudata(L, idx, metatable));
+}
+template <class T>
+int destroy_udata(lua_State* L, const char* metatable) {
+  static_cast<T*>(luaL_checkudata(L, 1, metatable))->~T();
+  return 0;
+}
+
+// ---- C++ exceptions to Lua errors ---------------------------------------------------------------
+// Runs f(); a C++ exception becomes the Lua error "<where><fname>: <what()>" raised only after the
+// catch block has ended and the message string is destroyed (Lua long-jumps over C++ frames).
+// f must not itself call Lua functions that may raise.
+template <class F>
+decltype(auto) protect(lua_State* L, const char* fname, F&& f) {
+  {
+    std::string msg;
+    try {
+      return std::forward<F>(f)();
+    } catch (const std::exception& e) {
+      msg = e.what();
+    } catch (...) {
+      msg = "unknown C++ exception";
+    }
+    luaL_where(L, 1);
+    lua_pushstring(L, fname);
+    lua_pushliteral(L, ": ");
+    lua_pushlstring(L, msg.data(), msg.size());
+  }
+  lua_concat(L, 4);
+  lua_error(L);
+  __builtin_unreachable();
+}
+
+}  // namespace scc::lua

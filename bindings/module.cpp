@@ -1,0 +1,108 @@
+// luaopen_scc: the module table of `require "scc"`.
+//   scc.version, scc.scene{...}, scc.materials, scc.geometry, scc.param(name, default),
+//   scc.output_dir([name])
+#include <lua.hpp>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <system_error>
+
+#include "lua_util.hpp"
+#include "wrap_geometry.hpp"
+#include "wrap_scene.hpp"
+
+#ifndef SCC_VERSION
+#define SCC_VERSION "unknown"
+#endif
+
+namespace scc::lua {
+namespace {
+
+// scc.param(name [, default]): params[name] (the --set values of sccflow) or `default`. With a
+// default, the value must have its type: numbers, strings (a number is given as its text) and
+// booleans ("true"/"false", "1"/"0").
+int l_param(lua_State* L) {
+  const char* fname = "scc.param";
+  if (lua_type(L, 1) != LUA_TSTRING) type_error(L, fname, "name", "a string", 1);
+  const char* name = lua_tostring(L, 1);
+  bool has_default = !lua_isnoneornil(L, 2);
+  lua_settop(L, 2);
+  int t = LUA_TNIL;
+  if (lua_getglobal(L, "params") == LUA_TTABLE) t = lua_getfield(L, -1, name);
+  else lua_pushnil(L);
+  // value at 4
+  if (t == LUA_TNIL) {
+    lua_pushvalue(L, 2);
+    return 1;
+  }
+  if (!has_default) return 1;
+  int want = lua_type(L, 2);
+  if (want == t) return 1;
+  if (want == LUA_TSTRING && t == LUA_TNUMBER) {
+    luaL_tolstring(L, 4, nullptr);
+    return 1;
+  }
+  if (want == LUA_TBOOLEAN && t == LUA_TSTRING) {
+    const char* s = lua_tostring(L, 4);
+    if (std::strcmp(s, "true") == 0 || std::strcmp(s, "1") == 0) {
+      lua_pushboolean(L, 1);
+      return 1;
+    }
+    if (std::strcmp(s, "false") == 0 || std::strcmp(s, "0") == 0) {
+      lua_pushboolean(L, 0);
+      return 1;
+    }
+  }
+  if (want == LUA_TBOOLEAN && t == LUA_TNUMBER && (lua_tonumber(L, 4) == 0 || lua_tonumber(L, 4) == 1)) {
+    lua_pushboolean(L, lua_tonumber(L, 4) != 0);
+    return 1;
+  }
+  char what[32];
+  std::snprintf(what, sizeof what, "a %s", lua_typename(L, want));
+  type_error(L, fname, name, what, 4);
+}
+
+// scc.output_dir([name]): the output directory (sccflow --out, default "out"), created if missing;
+// with a name, the path of that file inside it.
+int l_output_dir(lua_State* L) {
+  const char* fname = "scc.output_dir";
+  const char* file = nullptr;
+  if (!lua_isnoneornil(L, 1)) {
+    if (lua_type(L, 1) != LUA_TSTRING) type_error(L, fname, "name", "a string", 1);
+    file = lua_tostring(L, 1);
+  }
+  const std::string& dir = run_settings().output_dir;
+  char err[512] = "";
+  {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) std::snprintf(err, sizeof err, "cannot create directory '%s': %s", dir.c_str(), ec.message().c_str());
+  }
+  if (err[0]) raise(L, fname, err);
+  lua_pushstring(L, dir.c_str());
+  if (file) {
+    lua_pushliteral(L, "/");
+    lua_pushvalue(L, 1);
+    lua_concat(L, 3);
+  }
+  return 1;
+}
+
+}  // namespace
+}  // namespace scc::lua
+
+extern "C" LUAMOD_API int luaopen_scc(lua_State* L) {
+  lua_newtable(L);
+  lua_pushliteral(L, SCC_VERSION);
+  lua_setfield(L, -2, "version");
+  scc::lua::register_scene(L);
+  scc::lua::register_materials(L);
+  scc::lua::push_geometry(L);
+  lua_setfield(L, -2, "geometry");
+  lua_pushcfunction(L, scc::lua::l_param);
+  lua_setfield(L, -2, "param");
+  lua_pushcfunction(L, scc::lua::l_output_dir);
+  lua_setfield(L, -2, "output_dir");
+  return 1;
+}

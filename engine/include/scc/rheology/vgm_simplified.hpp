@@ -1,0 +1,45 @@
+#pragma once
+// Simplified VGM (viscous granular material) model of fresh concrete: Xu, Li et al., SI/DPMP
+// paper, section 2.4.1, Eqs. (4)-(7); the full model is Li (2022). The viscoelastic stages before
+// yielding are replaced by a straight line through the yield point (tau_f, gamma_dot_f):
+//   Eq. 4  tau = (tau_f / gamma_dot_f) gamma_dot        for tau < tau_f (gamma_dot < gamma_dot_f)
+//          tau = tau_yc + eta_c gamma_dot               otherwise
+//   Eq. 5  tau_f  = sigma_n tan(theta_f + phi_c) + C_wl
+//   Eq. 6  tau_yc = sigma_n tan(theta_f exp(-K gamma_i) + phi_c) + C_wl
+//   Eq. 7  eta_c  = eta_0c / cos(theta_f exp(-K gamma_i))
+// gamma_i is the shear strain accumulated while yielded (the engine integrates it). The shear
+// strain limit gamma_f of Table 4 belongs to the rebar restraint (rebar_restraint.hpp).
+#include <string>
+
+#include "scc/rheology/state.hpp"
+
+namespace scc::rheology {
+
+// Defaults: Table 4, concrete No. 1 (crushed stone).
+struct VgmSimplified {
+  double contact_angle = 0.61;     // theta_f, mean particle contact angle at yield, rad, [0, pi/2)
+  double friction_angle = 0.15;    // phi_c, mean inter-particle friction angle, rad, >= 0,
+                                   //   theta_f + phi_c < pi/2
+  double water_cohesion = 124.6;   // C_wl, shear resistance from the water's surface tension, Pa, >= 0
+  double yield_shear_rate = 0.11;  // gamma_dot_f, shear rate at the yield point, 1/s, > 0
+  double strain_decay = 2.54;      // K, decay of the contact angle with shear strain, -, >= 0
+  double basic_viscosity = 700;    // eta_0c, Pa s, > 0
+};
+
+double failure_stress(const VgmSimplified& law, double normal_stress);                  // Eq. 5
+double apparent_yield_stress(const VgmSimplified& law, double normal_stress,
+                             double shear_strain);                                      // Eq. 6
+double apparent_viscosity(const VgmSimplified& law, double shear_strain);               // Eq. 7
+// Slope of the pre-yield line, tau_f / gamma_dot_f, floored at eta_c (see docs/rheology.md).
+double preyield_viscosity(const VgmSimplified& law, double normal_stress, double shear_strain);
+
+// Eq. 4 as an effective viscosity: preyield below gamma_dot_f, yielded at and above it.
+// Negative normal stress is treated as 0.
+Response evaluate(const VgmSimplified& law, const PointState& s);
+
+void validate(const VgmSimplified& law, const std::string& where);
+
+// Table 4 rows: "concrete_1", "concrete_2", "mortar" (the mortar row as a full VGM law).
+VgmSimplified vgm_table4(const std::string& row);
+
+}  // namespace scc::rheology

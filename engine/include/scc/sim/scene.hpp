@@ -1,0 +1,174 @@
+#pragma once
+// The scene: particles, materials, walls, and the I-MPS time step (see docs/method.md).
+// Definition structs carry SI units, defaults and ranges; they are checked once when the object
+// is made (ConfigError names the field, the value and the range).
+#include <functional>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "scc/core/types.hpp"
+#include "scc/rheology/law.hpp"
+#include "scc/sim/particles.hpp"
+
+namespace scc {
+
+struct SceneDef {
+  int dim = 3;                  // 2 or 3; in 2D particles live in the x-y plane, "up" is +y
+  double spacing = 0.01;        // l0, initial particle spacing, m, > 0
+  Vec3 gravity{0, 0, -9.81};    // m/s^2 (default in 2D: {0, -9.81, 0})
+  double re_density = 2.1;      // radius for number density and gradient, in l0, [1.5, 4]
+  double re_laplacian = 3.1;    // radius for the Laplacian (viscosity, PPE), in l0, [1.5, 4.5]
+  double surface_beta = 0.97;   // free surface if n* < beta n0 ...            (0, 1)
+  double surface_count = 0.85;  // ... and neighbour count < this share of N0   (0, 1]
+  double courant = 0.2;         // dt <= courant * l0 / |u|max, (0, 1]
+  double dt_max = 1e-3;         // s, > 0
+  double dt_min = 1e-7;         // s, a step below this stops the run with NumericalError
+  double collision_distance = 0.5;     // in l0, pairs closer than this are pushed apart, [0, 1)
+  double collision_restitution = 0.2;  // [0, 1]
+  double density_weight = 0.01;        // gamma: share of the density-deviation source in the PPE, [0, 1]
+  double compressibility = 0;          // alpha, Pa^-1, weak compressibility of the PPE, >= 0
+  std::string pressure_solver = "cg";  // "cg" | "cholmod"
+  std::string viscosity_solver = "cg"; // "cg" | "cholmod"
+  std::string preconditioner = "jacobi"; // for cg: "jacobi" | "ichol"
+  double solver_tolerance = 1e-8;     // relative residual, (0, 1e-2]
+  int solver_max_iterations = 5000;   // > 0
+  bool periodic[3] = {false, false, false};  // periodic along an axis
+  Vec3 periodic_lo{0, 0, 0};                 // m, period bounds for periodic axes
+  Vec3 periodic_hi{0, 0, 0};
+  Vec3 body_force{0, 0, 0};  // extra acceleration, m/s^2 (pressure-gradient stand-in for channel flows)
+  double max_speed = 100;    // m/s; a particle faster than this stops the run (NumericalError)
+  int threads = 0;           // OpenMP threads, 0 = leave the OpenMP default
+};
+
+struct MaterialDef {
+  std::string name;         // unique, non-empty
+  double density = 1000;    // kg/m^3, > 0
+  rheology::Law law = rheology::Newtonian{};
+};
+
+// How the fluid meets a wall.
+enum class WallSlip : std::int8_t {
+  no_slip,    // wall velocity imposed in the viscous term
+  free_slip,  // no tangential stress: wall particles left out of the viscous term
+  murata,     // Eq. 18 (Murata and Suzuki 1987): tau_s = tau_sy + eta_s v above tau_sy, stick below
+};
+
+struct WallDef {
+  std::string name;           // unique, non-empty
+  WallSlip slip = WallSlip::no_slip;
+  double slip_viscosity = 0;  // eta_s, Pa s/m (stress per slip velocity), >= 0 (murata)
+  double slip_yield = 0;      // tau_sy, Pa, >= 0 (murata)
+  // A moving wall (the L-box gate) can slide into a slot: its particles inside this box take no
+  // part in anything (density, pressure, viscosity). Empty box (lo == hi) = none.
+  Aabb hidden_region;
+};
+
+// Boundary particles as produced by the geometry library: one entry per particle.
+struct BoundaryParticles {
+  std::vector<Vec3> position;     // m
+  std::vector<Vec3> normal;       // unit, pointing into the fluid
+  std::vector<std::int8_t> layer; // 1 = wall, 2.. = dummy
+};
+
+// Scripted motion of a wall: displacement from its initial position as a function of time.
+using WallMotion = std::function<Vec3(double t)>;
+
+struct StepReport {
+  long step = 0;
+  double time = 0;        // s, after the step
+  double dt = 0;          // s, of the step
+  int viscosity_iterations = 0;
+  double viscosity_residual = 0;
+  int pressure_iterations = 0;
+  double pressure_residual = 0;
+  int collisions = 0;     // pairs pushed apart by the collision guard
+  int surface_particles = 0;
+  double max_speed = 0;   // m/s, fluid, after the step
+  double kinetic_energy = 0;  // J (per metre depth in 2D)
+  // Seconds spent per stage in this step.
+  double t_neighbours = 0, t_rheology = 0, t_viscosity = 0, t_pressure = 0, t_other = 0;
+};
+
+struct RunDef {
+  double t_end = 1;               // s, > 0
+  std::string stop = "time";      // "time" | "rest" (stop once kinetic energy per unit mass < rest_energy)
+  double rest_energy = 1e-6;      // J/kg (mean 0.5 |u|^2), > 0
+  double rest_min_time = 0;       // s, no rest stop before this time
+  long max_steps = -1;            // stop after this many steps (< 0: no limit)
+  std::string output;             // HDF5 path; empty = no file
+  std::string case_name = "case";
+  double output_every = 0.1;      // s between frames, > 0
+  std::vector<std::pair<std::string, std::string>> parameters;  // written into the run metadata
+  bool progress = true;           // progress line on stderr
+  double progress_every = 1.0;    // s of wall time between progress lines
+};
+
+struct RunReport {
+  long steps = 0;
+  double time = 0;         // simulated, s
+  double wall_time = 0;    // s
+  std::string stop_reason; // "time", "rest", "steps", "callback"
+  int frames = 0;
+  std::string output;      // HDF5 path written, if any
+  long viscosity_iterations = 0, pressure_iterations = 0;  // totals
+  double t_neighbours = 0, t_rheology = 0, t_viscosity = 0, t_pressure = 0, t_other = 0;
+};
+
+// Called after every step; return false to stop the run.
+using StepCallback = std::function<bool(const StepReport&)>;
+
+class Scene {
+ public:
+  explicit Scene(const SceneDef& def);
+  ~Scene();
+  Scene(const Scene&) = delete;
+  Scene& operator=(const Scene&) = delete;
+
+  const SceneDef& def() const;
+
+  int add_material(const MaterialDef& def);           // returns the material id
+  int material_id(const std::string& name) const;     // -1 if unknown
+  int add_wall(const WallDef& def, const BoundaryParticles& particles);  // returns the wall id
+  int wall_id(const std::string& name) const;         // -1 if unknown
+  void set_wall_motion(int wall, WallMotion motion);
+  // Adds fluid particles of a material with an initial velocity. Throws ConfigError if a position
+  // is not finite, or if it lies closer than 0.5 l0 to an existing particle (overlap).
+  void add_fluid(int material, std::span<const Vec3> positions, const Vec3& velocity = Vec3::Zero());
+
+  // Makes the scene ready: n0 and lambda from an ideal lattice, neighbour structure, fields.
+  // Called by step() and run() on first use; throws ConfigError on an empty scene.
+  void initialize();
+
+  StepReport step();
+  RunReport run(const RunDef& def, const StepCallback& on_step = {});
+
+  double time() const;
+  long steps() const;
+  const Particles& particles() const;
+
+  // Probes (fluid particles only).
+  // Free-surface height at a horizontal position: the highest fluid particle within `radius` of the
+  // vertical line through `where` (its "up" coordinate ignored), plus l0/2. NaN if none.
+  double surface_height(const Vec3& where, double radius) const;
+  struct BoxStats { long count = 0; double mean = 0; };
+  // Count and mean of a field ("pressure", "speed", "vx", "vy", "vz", "viscosity", "shear_rate",
+  // "shear_strain", "density") over fluid particles inside the box; material = -1 for all.
+  BoxStats box_stats(const Aabb& box, const std::string& field, int material = -1) const;
+  double kinetic_energy() const;  // J (per metre in 2D)
+  // Furthest fluid particle along `axis` (0, 1, 2) in direction sign (+1 or -1), plus l0/2.
+  double flow_front(int axis, int sign) const;
+
+  // Model constants computed at initialize().
+  double n0_density() const;
+  double n0_laplacian() const;
+  double lambda() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace scc

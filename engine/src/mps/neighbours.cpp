@@ -1,0 +1,120 @@
+#include "scc/mps/neighbours.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "scc/core/error.hpp"
+
+namespace scc::mps {
+
+void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_t> query,
+                          std::span<const std::uint8_t> target, double radius, const Domain& domain) {
+  const std::size_t n = pos.size();
+  offsets_.assign(n + 1, 0);
+  indices_.clear();
+  if (n == 0) return;
+
+  // Grid bounds: the period along periodic axes, the bounding box of targets elsewhere.
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max());
+  Vec3 hi = Vec3::Constant(-std::numeric_limits<double>::max());
+  for (std::size_t i = 0; i < n; ++i)
+    if (target[i] || query[i]) {
+      lo = lo.cwiseMin(pos[i]);
+      hi = hi.cwiseMax(pos[i]);
+    }
+  int dims[3];
+  double cell[3];
+  for (int k = 0; k < 3; ++k) {
+    if (domain.periodic[k]) {
+      lo[k] = domain.lo[k];
+      hi[k] = domain.hi[k];
+      const double len = hi[k] - lo[k];
+      dims[k] = std::max(1, static_cast<int>(std::floor(len / radius)));
+      cell[k] = len / dims[k];
+    } else {
+      dims[k] = std::max(1, static_cast<int>(std::floor((hi[k] - lo[k]) / radius)) + 1);
+      cell[k] = radius;
+    }
+  }
+  const long ncell = long(dims[0]) * dims[1] * dims[2];
+  if (ncell > 400'000'000L)
+    throw NumericalError("neighbour search: particles spread over " + std::to_string(ncell) +
+                         " cells; a particle has probably left the formwork");
+  auto cell_coord = [&](const Vec3& p, int k) {
+    int c = static_cast<int>(std::floor((p[k] - lo[k]) / cell[k]));
+    return std::clamp(c, 0, dims[k] - 1);
+  };
+  cell_of_.assign(n, -1);
+  cell_start_.assign(ncell + 1, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (target[i]) {
+      const long c = (long(cell_coord(pos[i], 2)) * dims[1] + cell_coord(pos[i], 1)) * dims[0] +
+                     cell_coord(pos[i], 0);
+      cell_of_[i] = static_cast<std::int32_t>(c);
+      ++cell_start_[c + 1];
+    }
+  for (long c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+  sorted_.assign(cell_start_[ncell], 0);
+  {
+    std::vector<std::int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      if (cell_of_[i] >= 0) sorted_[fill[cell_of_[i]]++] = static_cast<std::int32_t>(i);
+  }
+
+  const double r2 = radius * radius;
+  // Visit the 27 (or fewer) cells around particle i; f(j) for each target j within radius.
+  auto visit = [&](std::size_t i, auto&& f) {
+    const Vec3& p = pos[i];
+    int c0[3];
+    for (int k = 0; k < 3; ++k) c0[k] = static_cast<int>(std::floor((p[k] - lo[k]) / cell[k]));
+    int range[3][2];
+    for (int k = 0; k < 3; ++k) {
+      range[k][0] = c0[k] - 1;
+      range[k][1] = c0[k] + 1;
+      if (domain.periodic[k] && dims[k] < 3) { range[k][0] = 0; range[k][1] = dims[k] - 1; }
+    }
+    for (int cz = range[2][0]; cz <= range[2][1]; ++cz) {
+      int z = cz;
+      if (domain.periodic[2] && dims[2] >= 3) z = (z % dims[2] + dims[2]) % dims[2];
+      else if (z < 0 || z >= dims[2]) continue;
+      for (int cy = range[1][0]; cy <= range[1][1]; ++cy) {
+        int y = cy;
+        if (domain.periodic[1] && dims[1] >= 3) y = (y % dims[1] + dims[1]) % dims[1];
+        else if (y < 0 || y >= dims[1]) continue;
+        for (int cx = range[0][0]; cx <= range[0][1]; ++cx) {
+          int x = cx;
+          if (domain.periodic[0] && dims[0] >= 3) x = (x % dims[0] + dims[0]) % dims[0];
+          else if (x < 0 || x >= dims[0]) continue;
+          const long c = (long(z) * dims[1] + y) * dims[0] + x;
+          for (std::int32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
+            const std::int32_t j = sorted_[s];
+            if (std::size_t(j) == i) continue;
+            if (domain.delta(p, pos[j]).squaredNorm() < r2) f(j);
+          }
+        }
+      }
+    }
+  };
+
+  std::vector<std::int64_t> count(n, 0);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i)
+    if (query[i]) {
+      std::int64_t c = 0;
+      visit(i, [&](std::int32_t) { ++c; });
+      count[i] = c;
+    }
+  for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] = offsets_[i] + count[i];
+  indices_.resize(offsets_[n]);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i)
+    if (query[i]) {
+      std::int64_t at = offsets_[i];
+      visit(i, [&](std::int32_t j) { indices_[at++] = j; });
+      // Sorted neighbour order makes sums independent of the cell layout (bit-identical reruns).
+      std::sort(indices_.begin() + offsets_[i], indices_.begin() + offsets_[i + 1]);
+    }
+}
+
+}  // namespace scc::mps

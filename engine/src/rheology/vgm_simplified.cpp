@@ -1,0 +1,87 @@
+#include "scc/rheology/vgm_simplified.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <cstdio>
+
+#include "checks.hpp"
+
+namespace scc::rheology {
+
+namespace {
+
+// theta_f exp(-K gamma_i): the contact angle left after a shear strain gamma_i.
+double current_contact_angle(const VgmSimplified& law, double shear_strain) {
+  return law.contact_angle * std::exp(-law.strain_decay * std::max(shear_strain, 0.0));
+}
+
+}  // namespace
+
+double failure_stress(const VgmSimplified& law, double normal_stress) {
+  const double sn = std::max(normal_stress, 0.0);
+  return sn * std::tan(law.contact_angle + law.friction_angle) + law.water_cohesion;
+}
+
+double apparent_yield_stress(const VgmSimplified& law, double normal_stress, double shear_strain) {
+  const double sn = std::max(normal_stress, 0.0);
+  return sn * std::tan(current_contact_angle(law, shear_strain) + law.friction_angle) +
+         law.water_cohesion;
+}
+
+double apparent_viscosity(const VgmSimplified& law, double shear_strain) {
+  return law.basic_viscosity / std::cos(current_contact_angle(law, shear_strain));
+}
+
+double preyield_viscosity(const VgmSimplified& law, double normal_stress, double shear_strain) {
+  // The floor only acts when tau_f < eta_c gamma_dot_f (e.g. sigma_n = 0 and C_wl = 0, where
+  // Eq. 4 would give a pre-yield material with no viscosity at all); never with Table 4 values.
+  return std::max(failure_stress(law, normal_stress) / law.yield_shear_rate,
+                  apparent_viscosity(law, shear_strain));
+}
+
+Response evaluate(const VgmSimplified& law, const PointState& s) {
+  Response r;
+  r.preyield_viscosity = preyield_viscosity(law, s.normal_stress, s.shear_strain);
+  // tau < tau_f on the pre-yield line is the same as gamma_dot < gamma_dot_f.
+  if (s.shear_rate < law.yield_shear_rate) {
+    r.viscosity = r.preyield_viscosity;
+    r.stress = r.preyield_viscosity * s.shear_rate;
+    r.branch = Branch::preyield;
+  } else {
+    // shear_rate >= gamma_dot_f > 0.
+    const double tau_yc = apparent_yield_stress(law, s.normal_stress, s.shear_strain);
+    const double eta_c = apparent_viscosity(law, s.shear_strain);
+    r.viscosity = tau_yc / s.shear_rate + eta_c;
+    r.stress = tau_yc + eta_c * s.shear_rate;
+    r.branch = Branch::yielded;
+  }
+  return r;
+}
+
+void validate(const VgmSimplified& law, const std::string& where) {
+  detail::require_angle(law.contact_angle, where + ".contact_angle");
+  detail::require_angle(law.friction_angle, where + ".friction_angle");
+  if (!(law.contact_angle + law.friction_angle < std::numbers::pi / 2)) {
+    char bound[64];
+    std::snprintf(bound, sizeof bound, "%.6g", std::numbers::pi / 2 - law.contact_angle);
+    throw ConfigError(expected(where + ".friction_angle",
+                               std::string("< pi/2 - contact_angle = ") + bound,
+                               law.friction_angle));
+  }
+  detail::require_non_negative(law.water_cohesion, where + ".water_cohesion");
+  detail::require_positive(law.yield_shear_rate, where + ".yield_shear_rate");
+  detail::require_non_negative(law.strain_decay, where + ".strain_decay");
+  detail::require_positive(law.basic_viscosity, where + ".basic_viscosity");
+}
+
+VgmSimplified vgm_table4(const std::string& row) {
+  // Columns: theta_f, phi_c, C_wl, gamma_dot_f, K, eta_0 (gamma_f goes to RebarRestraint).
+  if (row == "concrete_1") return {0.61, 0.15, 124.6, 0.11, 2.54, 700};
+  if (row == "concrete_2") return {0.20, 0.10, 88.9, 0.07, 1.38, 430};
+  if (row == "mortar") return {0.09, 0.12, 76.1, 0.13, 1.87, 172};
+  throw ConfigError("vgm_table4: expected \"concrete_1\", \"concrete_2\" or \"mortar\", got \"" +
+                    row + "\"");
+}
+
+}  // namespace scc::rheology

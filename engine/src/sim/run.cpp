@@ -1,0 +1,138 @@
+// The run loop: steps until a stop rule holds, writes frames on schedule, prints progress.
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+#include <optional>
+
+#include "scc/core/error.hpp"
+#include "scc/io/run_writer.hpp"
+#include "scene_impl.hpp"
+
+namespace scc {
+namespace {
+
+std::string hms(double s) {
+  if (!std::isfinite(s) || s < 0) return "--:--:--";
+  const long t = static_cast<long>(s + 0.5);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%02ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  return buf;
+}
+
+void write_frame(io::RunWriter& w, const Scene& scene, bool rheology) {
+  const Particles& p = scene.particles();
+  const std::size_t n = p.size();
+  std::vector<std::int8_t> kind(n);
+  std::vector<double> material(n), surface(n), branch(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    kind[i] = static_cast<std::int8_t>(p.kind[i]);
+    material[i] = p.kind[i] == ParticleKind::fluid ? p.material[i] : -1 - p.wall[i];
+    surface[i] = p.surface[i];
+    branch[i] = p.branch[i];
+  }
+  io::FrameView f;
+  f.time = scene.time();
+  f.step = scene.steps();
+  f.position = p.position;
+  f.velocity = p.velocity;
+  f.pressure = p.pressure;
+  f.kind = kind;
+  f.extra.push_back({"material", material});
+  f.extra.push_back({"surface", surface});
+  f.extra.push_back({"number_density", p.number_density});
+  f.extra.push_back({"viscosity", p.viscosity});
+  if (rheology) {
+    f.extra.push_back({"shear_rate", p.shear_rate});
+    f.extra.push_back({"shear_strain", p.shear_strain});
+    f.extra.push_back({"preyield_viscosity", p.preyield_viscosity});
+    f.extra.push_back({"branch", branch});
+  }
+  w.write_frame(f);
+}
+
+}  // namespace
+
+RunReport Scene::run(const RunDef& d, const StepCallback& on_step) {
+  if (!(d.t_end > 0) || !std::isfinite(d.t_end)) throw ConfigError(expected("t_end", "> 0", d.t_end));
+  if (d.stop != "time" && d.stop != "rest")
+    throw ConfigError("stop: expected \"time\" or \"rest\", got \"" + d.stop + "\"");
+  if (!(d.rest_energy > 0)) throw ConfigError(expected("rest_energy", "> 0", d.rest_energy));
+  if (!(d.output_every > 0)) throw ConfigError(expected("every", "> 0", d.output_every));
+  initialize();
+  Impl& s = *impl_;
+  const double wall0 = omp_get_wtime();
+  RunReport rep;
+  std::optional<io::RunWriter> writer;
+  if (!d.output.empty()) {
+    writer.emplace(d.output, d.case_name, s.def.dim, s.def.spacing);
+    for (const auto& [k, v] : d.parameters) writer->set_parameter(k, v);
+    writer->set_attribute("t_end", d.t_end);
+    writer->set_attribute("stop", d.stop);
+    writer->set_attribute("particles", double(s.p.size()));
+    writer->set_attribute("fluid_particles", double(s.fluid_count));
+    writer->set_attribute("status", "running");
+    write_frame(*writer, *this, s.need_rheology);
+  }
+  double next_frame = s.time + d.output_every;
+  double next_progress = wall0 + d.progress_every;
+  const double t_start = s.time;
+  const long step0 = s.steps;
+  try {
+    while (true) {
+      if (s.time >= d.t_end - 1e-12) { rep.stop_reason = "time"; break; }
+      if (d.max_steps >= 0 && s.steps - step0 >= d.max_steps) { rep.stop_reason = "steps"; break; }
+      const StepReport st = step();
+      rep.viscosity_iterations += st.viscosity_iterations;
+      rep.pressure_iterations += st.pressure_iterations;
+      rep.t_neighbours += st.t_neighbours;
+      rep.t_rheology += st.t_rheology;
+      rep.t_viscosity += st.t_viscosity;
+      rep.t_pressure += st.t_pressure;
+      rep.t_other += st.t_other;
+      const bool go_on = on_step ? on_step(st) : true;
+      if (writer && s.time >= next_frame - 1e-12) {
+        write_frame(*writer, *this, s.need_rheology);
+        while (next_frame <= s.time + 1e-12) next_frame += d.output_every;
+      }
+      const double now = omp_get_wtime();
+      if (d.progress && now >= next_progress) {
+        const double done = (s.time - t_start) / (d.t_end - t_start);
+        const double left = done > 0 ? (now - wall0) * (1 - done) / done : NAN;
+        std::fprintf(stderr, "t = %.4f / %.4g s  step %ld  dt %.2e s  iter v/p %d/%d  wall %s  left %s%s\n",
+                     s.time, d.t_end, s.steps, st.dt, st.viscosity_iterations, st.pressure_iterations,
+                     hms(now - wall0).c_str(), hms(left).c_str(), d.stop == "rest" ? " (or at rest)" : "");
+        next_progress = now + d.progress_every;
+      }
+      if (!go_on) { rep.stop_reason = "callback"; break; }
+      if (d.stop == "rest" && s.time >= d.rest_min_time) {
+        const double ke_per_mass = st.kinetic_energy / (double(s.fluid_count) * std::pow(s.def.spacing, s.def.dim) *
+                                                        s.wall_density);
+        if (ke_per_mass < d.rest_energy) { rep.stop_reason = "rest"; break; }
+      }
+    }
+  } catch (const std::exception& e) {
+    if (writer) {
+      writer->set_attribute("status", std::string("error: ") + e.what());
+      writer->close(omp_get_wtime() - wall0);
+    }
+    throw;
+  }
+  rep.steps = s.steps - step0;
+  rep.time = s.time;
+  rep.wall_time = omp_get_wtime() - wall0;
+  if (writer) {
+    if (writer->frames() == 0 || s.time > next_frame - d.output_every + 1e-12) write_frame(*writer, *this, s.need_rheology);
+    writer->set_attribute("status", "finished: " + rep.stop_reason);
+    writer->set_attribute("steps", double(rep.steps));
+    writer->close(rep.wall_time);
+    rep.frames = writer->frames();
+    rep.output = writer->path();
+  }
+  if (d.progress)
+    std::fprintf(stderr, "done: t = %.4f s, %ld steps, wall %s, stop: %s\n", s.time, rep.steps,
+                 hms(rep.wall_time).c_str(), rep.stop_reason.c_str());
+  return rep;
+}
+
+}  // namespace scc

@@ -1,0 +1,249 @@
+// Scene set-up: definitions checked once, particles added, model constants computed.
+#include "scc/sim/scene.hpp"
+
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "scc/core/error.hpp"
+#include "scene_impl.hpp"
+
+namespace scc {
+
+void Particles::resize(std::size_t n) {
+  position.resize(n, Vec3::Zero());
+  velocity.resize(n, Vec3::Zero());
+  pressure.resize(n, 0.0);
+  kind.resize(n, ParticleKind::fluid);
+  material.resize(n, -1);
+  wall.resize(n, -1);
+  normal.resize(n, Vec3::Zero());
+  density.resize(n, 0.0);
+  number_density.resize(n, 0.0);
+  surface.resize(n, 0);
+  viscosity.resize(n, 0.0);
+  shear_rate.resize(n, 0.0);
+  shear_strain.resize(n, 0.0);
+  preyield_viscosity.resize(n, 0.0);
+  branch.resize(n, 0);
+}
+
+namespace {
+
+void check_range(const std::string& key, double v, double lo, double hi, bool lo_open, bool hi_open) {
+  const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+  if (!ok) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "in %s%g, %g%s", lo_open ? "(" : "[", lo, hi, hi_open ? ")" : "]");
+    throw ConfigError(expected(key, buf, v));
+  }
+}
+void check_positive(const std::string& key, double v) {
+  if (!(std::isfinite(v) && v > 0)) throw ConfigError(expected(key, "> 0", v));
+}
+std::string vec_str(const Vec3& v) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%.4g, %.4g, %.4g)", v.x(), v.y(), v.z());
+  return buf;
+}
+
+}  // namespace
+
+Scene::Scene(const SceneDef& d) : impl_(std::make_unique<Impl>()) {
+  if (d.dim != 2 && d.dim != 3) throw ConfigError(expected("dim", "2 or 3", d.dim));
+  check_positive("spacing", d.spacing);
+  for (int k = 0; k < 3; ++k)
+    if (!std::isfinite(d.gravity[k])) throw ConfigError(expected("gravity", "finite numbers", d.gravity[k]));
+  check_range("re_density", d.re_density, 1.5, 4.0, false, false);
+  check_range("re_laplacian", d.re_laplacian, 1.5, 4.5, false, false);
+  check_range("surface_beta", d.surface_beta, 0, 1, true, true);
+  check_range("surface_count", d.surface_count, 0, 1, true, false);
+  check_range("courant", d.courant, 0, 1, true, false);
+  check_positive("dt_max", d.dt_max);
+  check_positive("dt_min", d.dt_min);
+  if (d.dt_min > d.dt_max) throw ConfigError(expected("dt_min", "<= dt_max", d.dt_min));
+  check_range("collision_distance", d.collision_distance, 0, 1, false, true);
+  check_range("collision_restitution", d.collision_restitution, 0, 1, false, false);
+  check_range("density_weight", d.density_weight, 0, 1, false, false);
+  if (!(d.compressibility >= 0)) throw ConfigError(expected("compressibility", ">= 0", d.compressibility));
+  check_positive("max_speed", d.max_speed);
+  if (d.threads < 0) throw ConfigError(expected("threads", ">= 0", d.threads));
+  for (int k = 0; k < 3; ++k)
+    if (d.periodic[k] && !(d.periodic_hi[k] > d.periodic_lo[k] + 3 * d.re_laplacian * d.spacing))
+      throw ConfigError(expected(std::string("periodic.") + "xyz"[k] + " length", "> 3 re_laplacian l0 = " +
+                                     std::to_string(3 * d.re_laplacian * d.spacing) + " m",
+                                 d.periodic_hi[k] - d.periodic_lo[k]));
+  if (d.dim == 2 && d.periodic[2]) throw ConfigError("periodic.z: not available in a 2D scene");
+  impl_->def = d;
+  impl_->pressure_solver = solver::make_solver({d.pressure_solver, d.preconditioner, d.solver_tolerance, d.solver_max_iterations});
+  impl_->viscosity_solver = solver::make_solver({d.viscosity_solver, d.preconditioner, d.solver_tolerance, d.solver_max_iterations});
+  for (int k = 0; k < 3; ++k) impl_->domain.periodic[k] = d.periodic[k];
+  impl_->domain.lo = d.periodic_lo;
+  impl_->domain.hi = d.periodic_hi;
+}
+
+Scene::~Scene() = default;
+
+const SceneDef& Scene::def() const { return impl_->def; }
+
+void Scene::Impl::check_not_initialized(const char* what) const {
+  if (initialized) throw ConfigError(std::string(what) + ": the scene has already started running; add everything before the first step");
+}
+
+int Scene::add_material(const MaterialDef& m) {
+  impl_->check_not_initialized("material");
+  if (m.name.empty()) throw ConfigError("material.name: expected a non-empty string");
+  if (material_id(m.name) >= 0) throw ConfigError("material.name: '" + m.name + "' is already defined");
+  check_positive("material.density", m.density);
+  rheology::validate(m.law, "material");
+  impl_->materials.push_back(m);
+  return static_cast<int>(impl_->materials.size()) - 1;
+}
+
+int Scene::material_id(const std::string& name) const {
+  for (std::size_t i = 0; i < impl_->materials.size(); ++i)
+    if (impl_->materials[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+int Scene::add_wall(const WallDef& w, const BoundaryParticles& bp) {
+  impl_->check_not_initialized("walls");
+  if (w.name.empty()) throw ConfigError("wall.name: expected a non-empty string");
+  if (wall_id(w.name) >= 0) throw ConfigError("wall.name: '" + w.name + "' is already defined");
+  if (!(w.slip_viscosity >= 0)) throw ConfigError(expected("slip.eta_s", ">= 0", w.slip_viscosity));
+  if (!(w.slip_yield >= 0)) throw ConfigError(expected("slip.tau_sy", ">= 0", w.slip_yield));
+  const std::size_t n = bp.position.size();
+  if (bp.normal.size() != n || bp.layer.size() != n)
+    throw ConfigError("wall '" + w.name + "': position, normal and layer arrays differ in length");
+  if (n == 0) throw ConfigError("wall '" + w.name + "': no boundary particles (is the geometry smaller than the spacing?)");
+  Particles& p = impl_->p;
+  const std::size_t first = p.size();
+  p.resize(first + n);
+  WallState ws;
+  ws.def = w;
+  const int id = static_cast<int>(impl_->walls.size());
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = first + k;
+    if (!bp.position[k].allFinite()) throw ConfigError("wall '" + w.name + "': a particle position is not finite");
+    p.position[i] = bp.position[k];
+    if (impl_->def.dim == 2) p.position[i].z() = 0;
+    p.normal[i] = bp.normal[k];
+    p.kind[i] = bp.layer[k] <= 1 ? ParticleKind::wall : ParticleKind::dummy;
+    p.wall[i] = id;
+    ws.members.push_back(static_cast<std::int32_t>(i));
+    ws.initial.push_back(p.position[i]);
+  }
+  impl_->walls.push_back(std::move(ws));
+  return id;
+}
+
+int Scene::wall_id(const std::string& name) const {
+  for (std::size_t i = 0; i < impl_->walls.size(); ++i)
+    if (impl_->walls[i].def.name == name) return static_cast<int>(i);
+  return -1;
+}
+
+void Scene::set_wall_motion(int wall, WallMotion motion) {
+  impl_->check_not_initialized("moving_wall");
+  if (wall < 0 || wall >= static_cast<int>(impl_->walls.size()))
+    throw ConfigError(expected("moving_wall: wall id", "an existing wall", wall));
+  impl_->walls[wall].motion = std::move(motion);
+}
+
+void Scene::add_fluid(int material, std::span<const Vec3> positions, const Vec3& velocity) {
+  impl_->check_not_initialized("fill");
+  if (material < 0 || material >= static_cast<int>(impl_->materials.size()))
+    throw ConfigError(expected("fill: material id", "an existing material", material));
+  if (!velocity.allFinite()) throw ConfigError("fill: velocity: expected finite numbers");
+  Particles& p = impl_->p;
+  const std::size_t first = p.size();
+  p.resize(first + positions.size());
+  for (std::size_t k = 0; k < positions.size(); ++k) {
+    const std::size_t i = first + k;
+    if (!positions[k].allFinite()) throw ConfigError("fill: particle " + std::to_string(k) + " has a non-finite position");
+    p.position[i] = positions[k];
+    if (impl_->def.dim == 2) p.position[i].z() = 0;
+    p.velocity[i] = velocity;
+    p.kind[i] = ParticleKind::fluid;
+    p.material[i] = material;
+    p.density[i] = impl_->materials[material].density;
+  }
+}
+
+void Scene::initialize() {
+  Impl& s = *impl_;
+  if (s.initialized) return;
+  const SceneDef& d = s.def;
+  Particles& p = s.p;
+  const double l0 = d.spacing;
+  s.fluid_count = 0;
+  for (auto k : p.kind) s.fluid_count += k == ParticleKind::fluid;
+  if (s.fluid_count == 0)
+    throw ConfigError("scene: no fluid particles (fill a region with a material before running)");
+  if (d.threads > 0) omp_set_num_threads(d.threads);
+  s.lc = mps::ideal_lattice(d.dim, l0, d.re_density * l0, d.re_laplacian * l0);
+
+  // Periodic axes: wrap positions into the period.
+  for (auto& x : p.position) s.domain.wrap(x);
+
+  // Boundary density for the PPE: the mean density of the fluid.
+  double rho_sum = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == ParticleKind::fluid) rho_sum += p.density[i];
+  s.wall_density = rho_sum / double(s.fluid_count);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] != ParticleKind::fluid) p.density[i] = s.wall_density;
+
+  for (const auto& m : s.materials) {
+    s.need_rheology |= rheology::needs_shear_rate(m.law);
+    s.need_normal_stress |= rheology::needs_normal_stress(m.law);
+    s.need_strain |= rheology::accumulates_strain(m.law);
+  }
+  for (const auto& w : s.walls) {
+    s.any_murata |= w.def.slip == WallSlip::murata;
+    s.any_motion |= bool(w.motion);
+  }
+  // Initial viscosity: the law at rest (a Newtonian scene never updates it again).
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == ParticleKind::fluid) {
+      const auto r = rheology::evaluate(s.materials[p.material[i]].law, rheology::PointState{});
+      p.viscosity[i] = r.viscosity;
+      p.preyield_viscosity[i] = r.preyield_viscosity;
+      p.branch[i] = static_cast<std::int8_t>(r.branch);
+    }
+
+  s.active.assign(p.size(), 1);
+  s.update_walls(0.0, 0.0);
+
+  // Overlap check: a fluid particle closer than 0.5 l0 to any other particle is a set-up error
+  // (two fills of the same region, a fill through a wall).
+  std::vector<std::uint8_t> query(p.size()), target(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    query[i] = p.kind[i] == ParticleKind::fluid;
+    target[i] = s.active[i];
+  }
+  mps::NeighbourList close;
+  close.build(p.position, query, target, 0.5 * l0 - 1e-9, s.domain);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (query[i] && !close.of(i).empty()) {
+      const auto j = close.of(i)[0];
+      throw ConfigError("fill: fluid particle at " + vec_str(p.position[i]) + " overlaps " +
+                        (p.kind[j] == ParticleKind::fluid ? std::string("fluid particle")
+                                                          : "wall '" + s.walls[p.wall[j]].def.name + "' particle") +
+                        " at " + vec_str(p.position[j]) + " (closer than 0.5 l0); " +
+                        std::to_string(close.pairs()) + " overlapping pairs in all");
+    }
+  s.u_star.resize(p.size());
+  s.r_star.resize(p.size());
+  s.initialized = true;
+}
+
+double Scene::time() const { return impl_->time; }
+long Scene::steps() const { return impl_->steps; }
+const Particles& Scene::particles() const { return impl_->p; }
+double Scene::n0_density() const { return impl_->lc.n0_density; }
+double Scene::n0_laplacian() const { return impl_->lc.n0_laplacian; }
+double Scene::lambda() const { return impl_->lc.lambda; }
+
+}  // namespace scc

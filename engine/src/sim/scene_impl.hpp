@@ -1,0 +1,61 @@
+#pragma once
+// Internal state of a Scene, shared by scene.cpp (set-up), step.cpp (the I-MPS step), run.cpp
+// (run loop, output, progress) and probes.cpp.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "scc/mps/kernel.hpp"
+#include "scc/mps/neighbours.hpp"
+#include "scc/sim/scene.hpp"
+#include "scc/solver/linear_solver.hpp"
+
+namespace scc {
+
+struct WallState {
+  WallDef def;
+  WallMotion motion;                 // empty: fixed
+  Vec3 displacement{0, 0, 0};        // current displacement from the initial position
+  std::vector<std::int32_t> members; // particle indices
+  std::vector<Vec3> initial;         // initial positions of the members
+  Vec3 velocity{0, 0, 0};            // current velocity (uniform over the wall)
+};
+
+struct Scene::Impl {
+  SceneDef def;
+  Particles p;
+  std::vector<MaterialDef> materials;
+  std::vector<WallState> walls;
+  mps::Domain domain;
+  mps::LatticeConstants lc;
+  mps::NeighbourList nbr;
+  std::unique_ptr<solver::LinearSolver> pressure_solver, viscosity_solver;
+  std::vector<std::uint8_t> active;   // 0 for a hidden wall particle (in its slot)
+  double time = 0;
+  long steps = 0;
+  double dt_last = 0;
+  bool initialized = false;
+  double wall_density = 1000;         // density assigned to boundary particles in the PPE
+  // What the scene's laws need (a scene runs only what it needs).
+  bool need_rheology = false, need_normal_stress = false, need_strain = false, any_murata = false,
+       any_motion = false;
+  long fluid_count = 0;
+
+  // Scratch of the step, kept to avoid reallocation.
+  std::vector<Vec3> u_star, r_star;
+  std::vector<std::int32_t> unknown;  // particle -> unknown index, -1 if none
+  std::vector<std::int32_t> slip_wall;  // fluid particle -> nearest murata wall particle, -1 if none
+
+  void check_not_initialized(const char* what) const;
+  void update_walls(double t_new, double dt);
+  double choose_dt() const;
+  void compute_rheology(double dt);
+  int solve_viscosity(double dt, StepReport& rep);
+  int collision_guard(double dt);
+  void free_surface();
+  void solve_pressure(double dt, StepReport& rep);
+  void correct(double dt);
+  void check_state() const;
+};
+
+}  // namespace scc

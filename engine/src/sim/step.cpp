@@ -1,0 +1,501 @@
+// One I-MPS time step (docs/method.md, section "time step"):
+//   neighbours -> rheology (effective viscosity) -> implicit viscosity -> prediction ->
+//   collision guard -> number density and free surface -> implicit PPE -> correction.
+#include <omp.h>
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "scc/core/error.hpp"
+#include "scc/mps/kernel.hpp"
+#include "scc/mps/operators.hpp"
+#include "scene_impl.hpp"
+
+namespace scc {
+namespace {
+
+using mps::weight;
+inline bool is_boundary(ParticleKind k) { return k != ParticleKind::fluid; }
+
+std::string vec_str(const Vec3& v) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%.4g, %.4g, %.4g)", v.x(), v.y(), v.z());
+  return buf;
+}
+
+// Copy a CSR assembled in plain arrays into an Eigen row-major matrix (inner indices sorted).
+void to_eigen(std::size_t n, const std::vector<int>& outer, const std::vector<int>& inner,
+              const std::vector<double>& val, solver::SparseMatrix& A) {
+  A.resize(static_cast<int>(n), static_cast<int>(n));
+  A.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
+  std::copy(outer.begin(), outer.end(), A.outerIndexPtr());
+  std::copy(inner.begin(), inner.end(), A.innerIndexPtr());
+  std::copy(val.begin(), val.end(), A.valuePtr());
+}
+
+}  // namespace
+
+void Scene::Impl::update_walls(double t_new, double dt) {
+  for (auto& w : walls) {
+    if (w.motion) {
+      const Vec3 d = w.motion(t_new);
+      if (!d.allFinite())
+        throw ConfigError("moving_wall '" + w.def.name + "': motion gave a non-finite displacement at t = " +
+                          std::to_string(t_new) + " s");
+      w.velocity = dt > 0 ? Vec3((d - w.displacement) / dt) : Vec3::Zero();
+      if (def.dim == 2) w.velocity.z() = 0;
+      w.displacement = d;
+      if (def.dim == 2) w.displacement.z() = 0;
+    }
+    const bool hide = (w.def.hidden_region.hi - w.def.hidden_region.lo).minCoeff() > 0;
+    for (std::size_t k = 0; k < w.members.size(); ++k) {
+      const auto i = w.members[k];
+      p.velocity[i] = w.velocity;
+      if (w.motion) p.position[i] = w.initial[k] + w.displacement;
+      if (hide) {
+        const Vec3& x = p.position[i];
+        const Aabb& b = w.def.hidden_region;
+        active[i] = !((x.array() >= b.lo.array()).all() && (x.array() <= b.hi.array()).all());
+      }
+    }
+  }
+}
+
+double Scene::Impl::choose_dt() const {
+  double umax = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == ParticleKind::fluid) umax = std::max(umax, p.velocity[i].norm());
+  for (const auto& w : walls) umax = std::max(umax, w.velocity.norm());
+  double dt = def.dt_max;
+  if (umax > 0) dt = std::min(dt, def.courant * def.spacing / umax);
+  if (dt < def.dt_min) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "time step %.3g s fell below dt_min = %.3g s at t = %.6g s (max speed %.3g m/s)",
+                  dt, def.dt_min, time, umax);
+    throw NumericalError(buf);
+  }
+  return dt;
+}
+
+// Strain rate from the velocity gradient (corrective-matrix MPS gradient), normal stress from the
+// clamped, neighbour-averaged pressure, and the effective viscosity of each particle's law.
+void Scene::Impl::compute_rheology(double dt) {
+  const double re = def.re_density * def.spacing;
+  const int dim = def.dim;
+  const double n0 = lc.n0_density;
+  const long n = static_cast<long>(p.size());
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    if (p.kind[i] != ParticleKind::fluid) continue;
+    Mat3 S = Mat3::Zero(), M = Mat3::Zero();
+    double sw = 0, swp = 0;
+    for (auto j : nbr.of(i)) {
+      if (is_boundary(p.kind[j]) && walls[p.wall[j]].def.slip != WallSlip::no_slip) continue;
+      const Vec3 r = domain.delta(p.position[i], p.position[j]);
+      const double d2 = r.squaredNorm();
+      const double w = weight(std::sqrt(d2), re);
+      if (w == 0) continue;
+      S += (w / d2) * (p.velocity[j] - p.velocity[i]) * r.transpose();
+      M += (w / d2) * r * r.transpose();
+      if (p.kind[j] == ParticleKind::fluid) {
+        sw += w;
+        swp += w * std::max(p.pressure[j], 0.0);
+      }
+    }
+    if (dim == 2) M(2, 2) = 1;
+    Mat3 G;
+    // Corrective matrix where the neighbourhood is well spread; plain MPS gradient otherwise.
+    const double det = M.determinant();
+    const double det_ideal = std::pow(n0 / dim, dim);
+    if (std::abs(det) > 1e-3 * det_ideal) G = S * M.inverse();
+    else G = (dim / n0) * S;
+    const Mat3 D = 0.5 * (G + G.transpose());
+    const double gd = std::sqrt(2.0 * D.cwiseProduct(D).sum());
+    p.shear_rate[i] = gd;
+    rheology::PointState st;
+    st.shear_rate = gd;
+    st.shear_strain = p.shear_strain[i];
+    if (need_normal_stress) st.normal_stress = (std::max(p.pressure[i], 0.0) + swp) / (1.0 + sw);
+    const auto r = rheology::evaluate(materials[p.material[i]].law, st);
+    p.viscosity[i] = r.viscosity;
+    p.preyield_viscosity[i] = r.preyield_viscosity;
+    p.branch[i] = static_cast<std::int8_t>(r.branch);
+  }
+  (void)dt;
+}
+
+// (rho_i/dt)(u*_i - u_i) - [div(eta grad u*)]_i = rho_i (g + f) + slip forces; one matrix, three
+// right-hand sides. Harmonic-mean pair viscosity; boundary neighbours of no-slip walls carry the
+// wall velocity into the right-hand side; free-slip and Murata walls stay out of the Laplacian, a
+// Murata wall acting through its slip stress (Eq. 18) on the first fluid row instead.
+int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
+  const double l0 = def.spacing;
+  const double re = def.re_laplacian * l0;
+  const double c = 2.0 * def.dim / (lc.lambda * lc.n0_laplacian);
+  const std::size_t n = p.size();
+  unknown.assign(n, -1);
+  std::vector<std::int32_t> rows;
+  rows.reserve(fluid_count);
+  for (std::size_t i = 0; i < n; ++i)
+    if (p.kind[i] == ParticleKind::fluid) {
+      unknown[i] = static_cast<std::int32_t>(rows.size());
+      rows.push_back(static_cast<std::int32_t>(i));
+    }
+  const long m = static_cast<long>(rows.size());
+  const Vec3 accel = def.gravity + def.body_force;
+
+  // Nearest first-layer particle of a Murata wall, for the slip stress.
+  if (any_murata) {
+    slip_wall.assign(n, -1);
+#pragma omp parallel for schedule(static)
+    for (long r = 0; r < m; ++r) {
+      const auto i = rows[r];
+      double best = 1.5 * l0;
+      for (auto j : nbr.of(i)) {
+        if (p.kind[j] != ParticleKind::wall || walls[p.wall[j]].def.slip != WallSlip::murata) continue;
+        const double d = domain.delta(p.position[i], p.position[j]).norm();
+        if (d < best) { best = d; slip_wall[i] = j; }
+      }
+    }
+  }
+
+  std::vector<int> outer(m + 1, 0);
+#pragma omp parallel for schedule(static)
+  for (long r = 0; r < m; ++r) {
+    const auto i = rows[r];
+    int cnt = 1;
+    for (auto j : nbr.of(i))
+      if (unknown[j] >= 0 && weight(domain.delta(p.position[i], p.position[j]).norm(), re) > 0) ++cnt;
+    outer[r + 1] = cnt;
+  }
+  for (long r = 0; r < m; ++r) outer[r + 1] += outer[r];
+  std::vector<int> inner(outer[m]);
+  std::vector<double> val(outer[m]);
+  Eigen::MatrixXd B(m, 3), X(m, 3);
+#pragma omp parallel for schedule(static)
+  for (long r = 0; r < m; ++r) {
+    const auto i = rows[r];
+    const double eta_i = p.viscosity[i];
+    double diag = p.density[i] / dt;
+    Vec3 rhs = p.density[i] * (p.velocity[i] / dt + accel);
+    int at = outer[r];
+    int diag_at = -1;
+    for (auto j : nbr.of(i)) {
+      const double w = weight(domain.delta(p.position[i], p.position[j]).norm(), re);
+      if (unknown[j] >= 0) {
+        if (w == 0) continue;
+        if (diag_at < 0 && j > i) diag_at = at++;  // keep column indices sorted
+        const double eta_j = p.viscosity[j];
+        const double eta_ij = 2.0 * eta_i * eta_j / (eta_i + eta_j);
+        const double a = c * eta_ij * w;
+        diag += a;
+        inner[at] = unknown[j];
+        val[at] = -a;
+        ++at;
+      } else if (w > 0 && is_boundary(p.kind[j]) && walls[p.wall[j]].def.slip == WallSlip::no_slip) {
+        const double a = c * eta_i * w;
+        diag += a;
+        rhs += a * p.velocity[j];
+      }
+    }
+    if (diag_at < 0) diag_at = at++;
+    if (any_murata && slip_wall[i] >= 0) {
+      const auto j = slip_wall[i];
+      const WallDef& wd = walls[p.wall[j]].def;
+      const Vec3& nrm = p.normal[j];
+      const Vec3 rel = p.velocity[i] - p.velocity[j];
+      const double v_t = (rel - rel.dot(nrm) * nrm).norm();
+      // Regularised Eq. 18, lagged coefficient, implicit in u*: below v_c it sticks.
+      const double v_c = 1e-4;  // m/s
+      const double k = (wd.slip_viscosity + wd.slip_yield / std::max(v_t, v_c)) / l0;
+      diag += k;
+      const Vec3 uw = p.velocity[j];
+      rhs += k * (uw - uw.dot(nrm) * nrm + p.velocity[i].dot(nrm) * nrm);
+    }
+    inner[diag_at] = static_cast<int>(r);
+    val[diag_at] = diag;
+    B.row(r) = rhs.transpose();
+    X.row(r) = p.velocity[i].transpose();
+  }
+  solver::SparseMatrix A;
+  to_eigen(m, outer, inner, val, A);
+  const auto res = viscosity_solver->solve(A, B, X, "viscosity");
+  rep.viscosity_iterations = res.iterations;
+  rep.viscosity_residual = res.residual;
+  for (long r = 0; r < m; ++r) {
+    u_star[rows[r]] = X.row(r).transpose();
+    if (def.dim == 2) u_star[rows[r]].z() = 0;
+  }
+  return res.iterations;
+}
+
+// Pairs closer than collision_distance * l0 that still approach each other exchange momentum
+// (restitution e); boundary particles act as infinitely heavy. Each particle computes its own
+// change from the old velocities, so the result does not depend on the loop order.
+int Scene::Impl::collision_guard(double dt) {
+  const double dc = def.collision_distance * def.spacing;
+  if (dc <= 0) return 0;
+  const double e = def.collision_restitution;
+  const long n = static_cast<long>(p.size());
+  std::vector<Vec3> du(p.size(), Vec3::Zero());
+  int count = 0;
+#pragma omp parallel for schedule(static) reduction(+ : count)
+  for (long i = 0; i < n; ++i) {
+    if (p.kind[i] != ParticleKind::fluid) continue;
+    for (auto j : nbr.of(i)) {
+      const Vec3 r = domain.delta(r_star[i], r_star[j]);
+      const double d = r.norm();
+      if (d >= dc || d == 0) continue;
+      const Vec3 en = r / d;
+      const Vec3 uj = p.kind[j] == ParticleKind::fluid ? u_star[j] : p.velocity[j];
+      const double vn = (u_star[i] - uj).dot(en);
+      if (vn <= 0) continue;
+      double share = 1.0;
+      if (p.kind[j] == ParticleKind::fluid) {
+        share = p.density[j] / (p.density[i] + p.density[j]);
+        if (j > i) ++count;
+      } else {
+        ++count;
+      }
+      du[i] -= (1.0 + e) * share * vn * en;
+    }
+  }
+  if (count == 0) return 0;
+  for (long i = 0; i < n; ++i)
+    if (p.kind[i] == ParticleKind::fluid && du[i].squaredNorm() > 0) {
+      u_star[i] += du[i];
+      r_star[i] += dt * du[i];
+    }
+  return count;
+}
+
+// Number density at the predicted positions and the free-surface flags: n* < beta n0 and fewer
+// than surface_count * N0 neighbours (the second test keeps interior particles with a momentary
+// low density from losing their pressure). Wall particles with no fluid within re_laplacian take
+// no part in the PPE (flagged as surface).
+void Scene::Impl::free_surface() {
+  const double re = def.re_density * def.spacing;
+  const double re_l = def.re_laplacian * def.spacing;
+  const double n0 = lc.n0_density;
+  const double beta = def.surface_beta;
+  const double cmin = def.surface_count * lc.count0;
+  const long n = static_cast<long>(p.size());
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    if (p.kind[i] == ParticleKind::dummy || !active[i]) {
+      p.surface[i] = 0;
+      p.number_density[i] = 0;
+      continue;
+    }
+    double nd = 0;
+    int cnt = 0;
+    bool fluid_near = p.kind[i] == ParticleKind::fluid;
+    for (auto j : nbr.of(i)) {
+      const double d = domain.delta(r_star[i], r_star[j]).norm();
+      const double w = weight(d, re);
+      if (w > 0) { nd += w; ++cnt; }
+      if (!fluid_near && p.kind[j] == ParticleKind::fluid && d < re_l) fluid_near = true;
+    }
+    p.number_density[i] = nd;
+    p.surface[i] = !fluid_near || (nd < beta * n0 && cnt < cmin);
+  }
+}
+
+// PPE with the mixed source of Tanaka and Masunaga (2010):
+//   (1/rho) lap p - alpha p / dt^2 = (1 - gamma) div u* / dt - gamma (n* - n0) / (n0 dt^2)
+// arithmetic-mean pair density, p = 0 on the free surface, wall particles as unknowns.
+void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
+  const double l0 = def.spacing;
+  const double re_l = def.re_laplacian * l0;
+  const double re_d = def.re_density * l0;
+  const double c = 2.0 * def.dim / (lc.lambda * lc.n0_laplacian);
+  const double gd = def.dim / lc.n0_density;
+  const double gamma = def.density_weight;
+  const double n0 = lc.n0_density;
+  const std::size_t n = p.size();
+  unknown.assign(n, -1);
+  std::vector<std::int32_t> rows;
+  int surface = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!active[i] || p.kind[i] == ParticleKind::dummy) continue;
+    if (p.surface[i]) { surface += p.kind[i] == ParticleKind::fluid; continue; }
+    unknown[i] = static_cast<std::int32_t>(rows.size());
+    rows.push_back(static_cast<std::int32_t>(i));
+  }
+  rep.surface_particles = surface;
+  const long m = static_cast<long>(rows.size());
+  if (m == 0) {
+    for (std::size_t i = 0; i < n; ++i) p.pressure[i] = 0;
+    return;
+  }
+  auto vel = [&](std::int32_t j) -> const Vec3& { return p.kind[j] == ParticleKind::fluid ? u_star[j] : p.velocity[j]; };
+  std::vector<int> outer(m + 1, 0);
+#pragma omp parallel for schedule(static)
+  for (long r = 0; r < m; ++r) {
+    const auto i = rows[r];
+    int cnt = 1;
+    for (auto j : nbr.of(i))
+      if (unknown[j] >= 0 && weight(domain.delta(r_star[i], r_star[j]).norm(), re_l) > 0) ++cnt;
+    outer[r + 1] = cnt;
+  }
+  for (long r = 0; r < m; ++r) outer[r + 1] += outer[r];
+  std::vector<int> inner(outer[m]);
+  std::vector<double> val(outer[m]);
+  Eigen::MatrixXd B(m, 1), X(m, 1);
+  bool dirichlet = false;
+  const double alpha = def.compressibility / (dt * dt);
+#pragma omp parallel for schedule(static) reduction(|| : dirichlet)
+  for (long r = 0; r < m; ++r) {
+    const auto i = rows[r];
+    double diag = alpha;
+    double div = 0;
+    int at = outer[r];
+    int diag_at = -1;
+    for (auto j : nbr.of(i)) {
+      if (!active[j]) continue;
+      const Vec3 rij = domain.delta(r_star[i], r_star[j]);
+      const double d = rij.norm();
+      const double wd = weight(d, re_d);
+      if (wd > 0) div += (vel(j) - vel(i)).dot(rij) * wd / (d * d);
+      if (p.kind[j] == ParticleKind::dummy) continue;
+      const double w = weight(d, re_l);
+      if (w == 0) continue;
+      const double a = c * w * 2.0 / (p.density[i] + p.density[j]);
+      diag += a;
+      if (unknown[j] >= 0) {
+        if (diag_at < 0 && j > i) diag_at = at++;
+        inner[at] = unknown[j];
+        val[at] = -a;
+        ++at;
+      } else {
+        dirichlet = true;  // neighbour on the free surface: p_j = 0
+      }
+    }
+    if (diag_at < 0) diag_at = at++;
+    inner[diag_at] = static_cast<int>(r);
+    val[diag_at] = diag;
+    div *= gd;
+    const double src = (1.0 - gamma) * div / dt - gamma * (p.number_density[i] - n0) / (n0 * dt * dt);
+    B(r, 0) = -src;
+    X(r, 0) = p.pressure[i];
+  }
+  solver::SparseMatrix A;
+  to_eigen(m, outer, inner, val, A);
+  if (!dirichlet && alpha == 0) {
+    // A closed, completely filled container: the pressure is fixed up to a constant. A tiny
+    // compressibility pins it without changing the solution noticeably.
+    const double eps = 1e-10 * A.diagonal().maxCoeff();
+    for (long r = 0; r < m; ++r) A.coeffRef(r, r) += eps;
+  }
+  const auto res = pressure_solver->solve(A, B, X, "pressure");
+  rep.pressure_iterations = res.iterations;
+  rep.pressure_residual = res.residual;
+  for (std::size_t i = 0; i < n; ++i) p.pressure[i] = unknown[i] >= 0 ? X(unknown[i], 0) : 0.0;
+}
+
+// u = u* - (dt / rho_i) grad p, with the minimum neighbour pressure p_hat_i in the gradient
+// (repulsive pairs only, which keeps particles from clustering); r = r* + dt (u - u*).
+void Scene::Impl::correct(double dt) {
+  const double re = def.re_density * def.spacing;
+  const long n = static_cast<long>(p.size());
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    if (p.kind[i] != ParticleKind::fluid) continue;
+    double pmin = p.pressure[i];
+    for (auto j : nbr.of(i))
+      if (p.kind[j] != ParticleKind::dummy && active[j] &&
+          weight(domain.delta(r_star[i], r_star[j]).norm(), re) > 0)
+        pmin = std::min(pmin, p.pressure[j]);
+    const Vec3 g = mps::gradient(i, r_star, p.pressure, pmin, nbr.of(i), re, lc.n0_density, def.dim, domain,
+                                 [&](std::int32_t j) { return p.kind[j] != ParticleKind::dummy && active[j]; });
+    Vec3 u = u_star[i] - (dt / p.density[i]) * g;
+    if (def.dim == 2) u.z() = 0;
+    p.velocity[i] = u;
+    p.position[i] = r_star[i] + dt * (u - u_star[i]);
+    domain.wrap(p.position[i]);
+  }
+}
+
+void Scene::Impl::check_state() const {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != ParticleKind::fluid) continue;
+    const double s = p.velocity[i].norm();
+    if (!std::isfinite(s) || !p.position[i].allFinite() || s > def.max_speed) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "step %ld (t = %.6g s): fluid particle %zu of material '%s' at ", steps, time,
+                    i, materials[p.material[i]].name.c_str());
+      throw NumericalError(std::string(buf) + vec_str(p.position[i]) + " has velocity " + vec_str(p.velocity[i]) +
+                           (std::isfinite(s) ? " above max_speed" : " (not finite)") +
+                           "; the step is unstable: lower dt_max or courant, or check the material constants");
+    }
+  }
+}
+
+StepReport Scene::step() {
+  initialize();
+  Impl& s = *impl_;
+  StepReport rep;
+  double t0 = omp_get_wtime();
+  const double dt = s.choose_dt();
+  s.update_walls(s.time + dt, dt);
+
+  const long n = static_cast<long>(s.p.size());
+  std::vector<std::uint8_t> query(n), target(n);
+  for (long i = 0; i < n; ++i) {
+    target[i] = s.active[i];
+    query[i] = s.active[i] && s.p.kind[i] != ParticleKind::dummy;
+  }
+  const double skin = s.def.courant * s.def.spacing;
+  const double radius = std::max(s.def.re_laplacian, s.def.re_density) * s.def.spacing + skin;
+  s.nbr.build(s.p.position, query, target, radius, s.domain);
+  double t1 = omp_get_wtime();
+  rep.t_neighbours = t1 - t0;
+
+  if (s.need_rheology) s.compute_rheology(dt);
+  double t2 = omp_get_wtime();
+  rep.t_rheology = t2 - t1;
+
+  s.solve_viscosity(dt, rep);
+  double t3 = omp_get_wtime();
+  rep.t_viscosity = t3 - t2;
+
+  for (long i = 0; i < n; ++i) {
+    if (s.p.kind[i] == ParticleKind::fluid) s.r_star[i] = s.p.position[i] + dt * s.u_star[i];
+    else s.r_star[i] = s.p.position[i];
+  }
+  rep.collisions = s.collision_guard(dt);
+  s.free_surface();
+  double t4 = omp_get_wtime();
+  s.solve_pressure(dt, rep);
+  double t5 = omp_get_wtime();
+  rep.t_pressure = t5 - t4;
+  s.correct(dt);
+  if (s.need_strain) {
+    for (long i = 0; i < n; ++i)
+      if (s.p.kind[i] == ParticleKind::fluid && s.p.branch[i] == static_cast<std::int8_t>(rheology::Branch::yielded))
+        s.p.shear_strain[i] += s.p.shear_rate[i] * dt;
+  }
+  s.time += dt;
+  s.steps += 1;
+  s.dt_last = dt;
+  s.check_state();
+
+  rep.step = s.steps;
+  rep.time = s.time;
+  rep.dt = dt;
+  double ke = 0, vmax = 0;
+  for (long i = 0; i < n; ++i)
+    if (s.p.kind[i] == ParticleKind::fluid) {
+      const double v2 = s.p.velocity[i].squaredNorm();
+      ke += 0.5 * s.p.density[i] * v2;
+      vmax = std::max(vmax, v2);
+    }
+  rep.kinetic_energy = ke * std::pow(s.def.spacing, s.def.dim);
+  rep.max_speed = std::sqrt(vmax);
+  rep.t_other = omp_get_wtime() - t0 - rep.t_neighbours - rep.t_rheology - rep.t_viscosity - rep.t_pressure;
+  return rep;
+}
+
+}  // namespace scc

@@ -1,0 +1,35 @@
+# ctest labels: unit, lua, case, slow.
+find_package(doctest REQUIRED)
+include(${doctest_DIR}/doctest.cmake)
+
+file(GLOB_RECURSE SCC_UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(scc_unit ${SCC_UNIT_SOURCES})
+target_link_libraries(scc_unit PRIVATE scc::engine scc::geometry doctest::doctest scc_build_flags
+                                       ${HDF5_C_LIBRARIES})
+target_include_directories(scc_unit SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${CHOLMOD_INCLUDE_DIR})
+target_compile_definitions(scc_unit PRIVATE SCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+doctest_discover_tests(scc_unit PROPERTIES LABELS unit)
+
+# Lua script tests: run by the stock interpreter with the freshly built module on its cpath.
+find_program(LUA_INTERPRETER NAMES lua5.4 REQUIRED)
+set(SCC_LUA_ENV
+    "LUA_CPATH=${PROJECT_BINARY_DIR}/?.so;;"
+    "LUA_PATH=${PROJECT_SOURCE_DIR}/scripts/?.lua;${PROJECT_SOURCE_DIR}/scripts/?/init.lua;${PROJECT_SOURCE_DIR}/scripts/lib/?.lua;;"
+    "SCC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+file(GLOB SCC_LUA_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lua/test_*.lua)
+foreach(script ${SCC_LUA_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME lua.${name} COMMAND ${LUA_INTERPRETER} ${script}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(lua.${name} PROPERTIES LABELS lua ENVIRONMENT "${SCC_LUA_ENV}")
+endforeach()
+
+# Every case in scripts/cases/ runs a few steps, so a case can never rot.
+file(GLOB SCC_CASES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/cases/*.lua)
+foreach(script ${SCC_CASES})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME case.${name}
+           COMMAND sccflow ${script} --max-steps 5 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/case_out
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(case.${name} PROPERTIES LABELS case ENVIRONMENT "${SCC_LUA_ENV}")
+endforeach()

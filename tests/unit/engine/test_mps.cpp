@@ -1,0 +1,124 @@
+// MPS kernel, operators and neighbour search.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "scc/mps/kernel.hpp"
+#include "scc/mps/neighbours.hpp"
+#include "scc/mps/operators.hpp"
+
+using namespace scc;
+using namespace scc::mps;
+
+namespace {
+std::vector<Vec3> lattice(int dim, int m, double l0) {
+  std::vector<Vec3> p;
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < m; ++j)
+      for (int k = 0; k < (dim == 3 ? m : 1); ++k) p.emplace_back(i * l0, j * l0, dim == 3 ? k * l0 : 0.0);
+  return p;
+}
+auto all = [](std::int32_t) { return true; };
+}  // namespace
+
+TEST_CASE("weight function") {
+  CHECK(weight(1.0, 2.0) == doctest::Approx(1.0));
+  CHECK(weight(2.0, 2.0) == 0.0);
+  CHECK(weight(0.0, 2.0) == 0.0);
+  CHECK(weight(3.0, 2.0) == 0.0);
+}
+
+TEST_CASE("ideal lattice constants, 2D, re = 2.1 l0") {
+  // Neighbours within 2.1: 4 at 1, 4 at sqrt2, 4 at 2 -> n0 = 4(2.1-1) + 4(2.1/sqrt2-1) + 4(2.1/2-1)
+  const auto c = ideal_lattice(2, 1.0, 2.1, 2.1);
+  const double n0 = 4 * 1.1 + 4 * (2.1 / std::sqrt(2.0) - 1) + 4 * 0.05;
+  CHECK(c.n0_density == doctest::Approx(n0));
+  CHECK(c.count0 == 12);
+  const double lam = (4 * 1 * 1.1 + 4 * 2 * (2.1 / std::sqrt(2.0) - 1) + 4 * 4 * 0.05) / n0;
+  CHECK(c.lambda == doctest::Approx(lam));
+}
+
+TEST_CASE("operators exact on linear and quadratic fields at an interior lattice particle") {
+  for (int dim : {2, 3}) {
+    CAPTURE(dim);
+    const double l0 = 0.01;
+    const int m = 11;
+    auto pos = lattice(dim, m, l0);
+    const double re = 2.1 * l0, rl = 3.1 * l0;
+    const auto c = ideal_lattice(dim, l0, re, rl);
+    Domain dom;
+    std::vector<std::uint8_t> yes(pos.size(), 1);
+    NeighbourList nl;
+    nl.build(pos, yes, yes, rl, dom);
+    const std::size_t centre = dim == 3 ? (5 * m + 5) * m + 5 : 5 * m + 5;
+    const Vec3 g(1.5, -2.0, dim == 3 ? 0.7 : 0.0);
+    std::vector<double> lin(pos.size()), quad(pos.size());
+    std::vector<Vec3> u(pos.size());
+    for (std::size_t i = 0; i < pos.size(); ++i) {
+      lin[i] = 3.0 + g.dot(pos[i]);
+      quad[i] = pos[i].squaredNorm();
+      u[i] = Vec3(2 * pos[i].x(), -pos[i].y(), dim == 3 ? 4 * pos[i].z() : 0.0);  // div = 1 (2D) or 5 (3D)
+    }
+    const Vec3 grad = gradient(centre, pos, lin, lin[centre], nl.of(centre), re, c.n0_density, dim, dom, all);
+    CHECK((grad - g).norm() < 1e-9);
+    const double lap = laplacian(centre, pos, quad, nl.of(centre), rl, c.n0_laplacian, c.lambda, dim, dom, all);
+    CHECK(lap == doctest::Approx(2.0 * dim).epsilon(1e-9));
+    const double lap_lin = laplacian(centre, pos, lin, nl.of(centre), rl, c.n0_laplacian, c.lambda, dim, dom, all);
+    CHECK(std::abs(lap_lin) < 1e-8);
+    const double div = divergence(centre, pos, u, nl.of(centre), re, c.n0_density, dim, dom, all);
+    CHECK(div == doctest::Approx(dim == 3 ? 5.0 : 1.0).epsilon(1e-9));
+    const double nd = number_density(centre, pos, nl.of(centre), re, dom, all);
+    CHECK(nd == doctest::Approx(c.n0_density));
+  }
+}
+
+TEST_CASE("neighbour search equals brute force, with and without periodic axis") {
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  std::vector<Vec3> pos(800);
+  for (auto& p : pos) p = Vec3(U(rng), U(rng) * 0.5, U(rng) * 0.3);
+  std::vector<std::uint8_t> query(pos.size()), target(pos.size());
+  for (std::size_t i = 0; i < pos.size(); ++i) {
+    query[i] = i % 3 != 0;
+    target[i] = i % 5 != 0;
+  }
+  for (bool periodic : {false, true}) {
+    CAPTURE(periodic);
+    Domain dom;
+    if (periodic) {
+      dom.periodic[0] = true;
+      dom.lo = Vec3(0, 0, 0);
+      dom.hi = Vec3(1, 0, 0);
+    }
+    const double r = 0.09;
+    NeighbourList nl;
+    nl.build(pos, query, target, r, dom);
+    std::size_t total = 0;
+    for (std::size_t i = 0; i < pos.size(); ++i) {
+      std::vector<std::int32_t> brute;
+      if (query[i])
+        for (std::size_t j = 0; j < pos.size(); ++j)
+          if (j != i && target[j] && dom.delta(pos[i], pos[j]).norm() < r) brute.push_back(std::int32_t(j));
+      auto got = nl.of(i);
+      std::vector<std::int32_t> g(got.begin(), got.end());
+      REQUIRE(g == brute);
+      total += g.size();
+    }
+    CHECK(total > 1000);  // the test actually exercises pairs
+  }
+}
+
+TEST_CASE("periodic wrap and minimum image") {
+  Domain dom;
+  dom.periodic[0] = true;
+  dom.lo = Vec3(0, 0, 0);
+  dom.hi = Vec3(2, 0, 0);
+  Vec3 p(2.5, 1, 1);
+  dom.wrap(p);
+  CHECK(p.x() == doctest::Approx(0.5));
+  Vec3 q(-0.25, 0, 0);
+  dom.wrap(q);
+  CHECK(q.x() == doctest::Approx(1.75));
+  CHECK(dom.delta(Vec3(0.1, 0, 0), Vec3(1.9, 0, 0)).x() == doctest::Approx(-0.2));
+}

@@ -1,0 +1,132 @@
+// Scene-level checks on a small 2D tank built by hand (no geometry library).
+#include <doctest/doctest.h>
+
+#include "scc/core/error.hpp"
+#include "scc/sim/scene.hpp"
+
+using namespace scc;
+
+namespace {
+// A 2D tank [0, W] x [0, H] of l0-lattice walls (3 layers) below and on the sides, fluid block
+// of nx x ny particles in its lower left corner.
+struct Tank {
+  BoundaryParticles walls;
+  std::vector<Vec3> fluid;
+};
+Tank make_tank(int nx, int ny, int wx, int wy, double l0) {
+  Tank t;
+  for (int i = -3; i < wx + 3; ++i)
+    for (int j = -3; j < wy; ++j) {
+      const bool inside = i >= 0 && i < wx && j >= 0;
+      if (inside) continue;
+      const int dx = i < 0 ? -i : (i >= wx ? i - wx + 1 : 0);
+      const int dy = j < 0 ? -j : 0;
+      t.walls.position.emplace_back((i + 0.5) * l0, (j + 0.5) * l0, 0.0);
+      Vec3 n(i < 0 ? 1.0 : (i >= wx ? -1.0 : 0.0), j < 0 ? 1.0 : 0.0, 0.0);
+      t.walls.normal.push_back(n.normalized());
+      t.walls.layer.push_back(static_cast<std::int8_t>(std::max(dx, dy)));
+    }
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) t.fluid.emplace_back((i + 0.5) * l0, (j + 0.5) * l0, 0.0);
+  return t;
+}
+
+std::unique_ptr<Scene> tank_scene(const rheology::Law& law, int threads = 1, int nx = 20, int ny = 10, int wx = 40) {
+  SceneDef d;
+  d.dim = 2;
+  d.spacing = 0.01;
+  d.gravity = Vec3(0, -9.81, 0);
+  d.threads = threads;
+  auto s = std::make_unique<Scene>(d);
+  const auto t = make_tank(nx, ny, wx, ny + 10, d.spacing);
+  s->add_wall(WallDef{"tank"}, t.walls);
+  const int m = s->add_material(MaterialDef{"fluid", 1000, law});
+  s->add_fluid(m, t.fluid);
+  return s;
+}
+}  // namespace
+
+TEST_CASE("free-surface flags on a resting block: top row only") {
+  auto s = tank_scene(rheology::Newtonian{1.0});
+  s->step();
+  const Particles& p = s->particles();
+  int top = 0, interior_flagged = 0, top_flagged = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != ParticleKind::fluid) continue;
+    const int row = static_cast<int>(std::floor(p.position[i].y() / 0.01));
+    const int col = static_cast<int>(std::floor(p.position[i].x() / 0.01));
+    if (row == 9) {
+      ++top;
+      top_flagged += p.surface[i];
+    } else if (row <= 6 && col <= 16) {
+      interior_flagged += p.surface[i];
+    }
+  }
+  CHECK(top == 20);
+  CHECK(top_flagged == 20);
+  CHECK(interior_flagged == 0);
+}
+
+TEST_CASE("Bingham with zero yield stress runs exactly as Newtonian") {
+  auto a = tank_scene(rheology::Newtonian{2.0});
+  auto b = tank_scene(rheology::Bingham{0.0, 2.0, 0.0});
+  for (int k = 0; k < 15; ++k) {
+    a->step();
+    b->step();
+  }
+  double diff = 0;
+  for (std::size_t i = 0; i < a->particles().size(); ++i)
+    diff = std::max(diff, (a->particles().position[i] - b->particles().position[i]).norm());
+  CHECK(diff < 1e-12);
+  CHECK(a->time() == b->time());
+}
+
+TEST_CASE("the same scene with the same thread count runs bit-identically") {
+  auto a = tank_scene(rheology::Bingham{5.0, 1.0, 100.0}, 2);
+  auto b = tank_scene(rheology::Bingham{5.0, 1.0, 100.0}, 2);
+  for (int k = 0; k < 10; ++k) {
+    a->step();
+    b->step();
+  }
+  bool same = true;
+  for (std::size_t i = 0; i < a->particles().size(); ++i)
+    same = same && a->particles().position[i] == b->particles().position[i] &&
+           a->particles().pressure[i] == b->particles().pressure[i];
+  CHECK(same);
+}
+
+TEST_CASE("scene input errors name the field and the value") {
+  SceneDef d;
+  d.spacing = -1;
+  CHECK_THROWS_WITH_AS(Scene{d}, "spacing: expected > 0, got -1", ConfigError);
+  SceneDef ok;
+  Scene s(ok);
+  CHECK_THROWS_WITH_AS(s.initialize(), doctest::Contains("no fluid particles"), ConfigError);
+  MaterialDef m{"m", -5};
+  CHECK_THROWS_WITH_AS(s.add_material(m), "material.density: expected > 0, got -5", ConfigError);
+}
+
+TEST_CASE("overlapping fill is refused") {
+  SceneDef d;
+  d.dim = 2;
+  Scene s(d);
+  const int m = s.add_material(MaterialDef{"w", 1000, rheology::Newtonian{1e-3}});
+  std::vector<Vec3> pts{Vec3(0, 0, 0), Vec3(0.002, 0, 0)};
+  s.add_fluid(m, pts);
+  CHECK_THROWS_WITH_AS(s.initialize(), doctest::Contains("overlaps fluid particle"), ConfigError);
+}
+
+TEST_CASE("hydrostatic pressure in a settled 2D tank is close to rho g depth") {
+  // 20 x 20 particles filling the tank's width; depth measured from the actual free surface
+  // (the column settles by a fraction of a spacing).
+  auto s = tank_scene(rheology::Newtonian{1.0}, 1, 20, 20, 20);
+  for (int k = 0; k < 300; ++k) s->step();
+  const double H = s->surface_height(Vec3(0.1, 0, 0), 0.02);
+  CHECK(H == doctest::Approx(0.2).epsilon(0.02));
+  // mean pressure over the middle half of the row at mid depth (y = 0.105 m)
+  Aabb row{Vec3(0.05, 0.10, -1), Vec3(0.15, 0.11, 1)};
+  const auto st = s->box_stats(row, "pressure");
+  REQUIRE(st.count > 0);
+  const double expected_p = 1000 * 9.81 * (H - 0.105);
+  CHECK(std::abs(st.mean - expected_p) / expected_p < 0.03);
+}
