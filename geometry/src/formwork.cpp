@@ -3,6 +3,7 @@
 #include "scc/geometry/formwork.hpp"
 
 #include <algorithm>
+#include <Eigen/Geometry>
 #include <cmath>
 
 #include "scc/core/error.hpp"

@@ -19,6 +19,7 @@ void Particles::resize(std::size_t n) {
   material.resize(n, -1);
   wall.resize(n, -1);
   normal.resize(n, Vec3::Zero());
+  layer.resize(n, 0);
   density.resize(n, 0.0);
   number_density.resize(n, 0.0);
   surface.resize(n, 0);
@@ -129,7 +130,8 @@ int Scene::add_wall(const WallDef& w, const BoundaryParticles& bp) {
     p.position[i] = bp.position[k];
     if (impl_->def.dim == 2) p.position[i].z() = 0;
     p.normal[i] = bp.normal[k];
-    p.kind[i] = bp.layer[k] <= 1 ? ParticleKind::wall : ParticleKind::dummy;
+    p.layer[i] = std::max<std::int8_t>(1, bp.layer[k]);
+    p.kind[i] = p.layer[i] == 1 ? ParticleKind::wall : ParticleKind::dummy;
     p.wall[i] = id;
     ws.members.push_back(static_cast<std::int32_t>(i));
     ws.initial.push_back(p.position[i]);

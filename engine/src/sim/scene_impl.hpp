@@ -47,6 +47,15 @@ struct Scene::Impl {
   std::vector<std::int32_t> slip_wall;  // fluid particle -> nearest murata wall particle, -1 if none
 
   void check_not_initialized(const char* what) const;
+  // No-slip walls (Morris et al. 1997): boundary particle j, at depth d_j behind the wall surface,
+  // carries for fluid particle i (at height h_i above it) the velocity u_w - (beta - 1)(u_i - u_w),
+  // beta = 1 + d_j / max(h_i, l0/4), so the velocity vanishes on the wall surface, not on the
+  // boundary particles. Returns beta.
+  double noslip_beta(std::size_t i, std::size_t j, const Vec3& rij) const {
+    const double dj = (p.layer[j] - 0.5) * def.spacing;
+    const double hi = -rij.dot(p.normal[j]) - dj;
+    return 1.0 + dj / std::max(hi, 0.25 * def.spacing);
+  }
   void update_walls(double t_new, double dt);
   double choose_dt() const;
   void compute_rheology(double dt);

@@ -97,7 +97,9 @@ void Scene::Impl::compute_rheology(double dt) {
       const double d2 = r.squaredNorm();
       const double w = weight(std::sqrt(d2), re);
       if (w == 0) continue;
-      S += (w / d2) * (p.velocity[j] - p.velocity[i]) * r.transpose();
+      const Vec3 du = p.kind[j] == ParticleKind::fluid ? Vec3(p.velocity[j] - p.velocity[i])
+                                                       : Vec3(noslip_beta(i, j, r) * (p.velocity[j] - p.velocity[i]));
+      S += (w / d2) * du * r.transpose();
       M += (w / d2) * r * r.transpose();
       if (p.kind[j] == ParticleKind::fluid) {
         sw += w;
@@ -195,7 +197,7 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
         val[at] = -a;
         ++at;
       } else if (w > 0 && is_boundary(p.kind[j]) && walls[p.wall[j]].def.slip == WallSlip::no_slip) {
-        const double a = c * eta_i * w;
+        const double a = c * eta_i * w * noslip_beta(i, j, domain.delta(p.position[i], p.position[j]));
         diag += a;
         rhs += a * p.velocity[j];
       }
