@@ -393,20 +393,39 @@ int scene_solid_wall(lua_State* L) {
   return add_wall(L, box, a, fname);
 }
 
-// scene:rebars(bars, {name =, slip =})
+// scene:rebars(bars, {name =, slip =, restraint = {a =, b =, gamma_f =, reach =}})
 int scene_rebars(lua_State* L) {
   const char* fname = "scene:rebars";
   SceneBox& box = check_scene(L, fname);
   check_idle(L, box, fname);
   opt_table(L, 3);
-  check_def_table(L, 3, fname, {"name", "slip"});
+  check_def_table(L, 3, fname, {"name", "slip", "restraint"});
   WallArgs& a = scratch<WallArgs>(L);
   a.bars = check_bars(L, 2, fname);
   read_wall_name(L, 3, fname, box, a, "rebars");
   read_slip(L, 3, fname, a.def);
+  auto& r = scratch<std::optional<RebarRestraintDef>>(L);
+  if (lua_getfield(L, 3, "restraint") != LUA_TNIL) {
+    int t = lua_gettop(L);
+    const char* rname = "scene:rebars: restraint";
+    check_def_table(L, t, rname, {"a", "b", "gamma_f", "reach"});
+    r.emplace();
+    double max_radius = 0;
+    for (const auto& b : a.bars) {
+      r->bars.push_back(RebarAxis{b.a, b.b, b.radius});
+      max_radius = std::max(max_radius, b.radius);
+    }
+    r->law.a = get_number(L, t, rname, "a", r->law.a);
+    r->law.b = get_number(L, t, rname, "b", r->law.b);
+    r->law.gamma_f = get_number(L, t, rname, "gamma_f", r->law.gamma_f);
+    r->reach = get_number(L, t, rname, "reach", max_radius + 2 * box.scene->def().spacing, Range::positive());
+  }
+  lua_pop(L, 1);
   geometry::Lattice lat = lattice_of(box);
   a.particles = protect(L, fname, [&] { return geometry::sample_bars(a.bars, lat); });
-  return add_wall(L, box, a, fname);
+  int n = add_wall(L, box, a, fname);
+  if (r) protect(L, fname, [&] { box.scene->add_rebar_restraint(*r); });
+  return n;
 }
 
 // ---- moving walls ---------------------------------------------------------------------------------

@@ -47,6 +47,8 @@ void write_frame(io::RunWriter& w, const Scene& scene, bool rheology) {
     f.extra.push_back({"shear_strain", p.shear_strain});
     f.extra.push_back({"preyield_viscosity", p.preyield_viscosity});
     f.extra.push_back({"branch", branch});
+    f.extra.push_back({"normal_stress", p.normal_stress});
+    f.extra.push_back({"restraint_strain", p.restraint_strain});
   }
   w.write_frame(f);
 }

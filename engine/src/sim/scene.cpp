@@ -28,6 +28,8 @@ void Particles::resize(std::size_t n) {
   shear_strain.resize(n, 0.0);
   preyield_viscosity.resize(n, 0.0);
   branch.resize(n, 0);
+  normal_stress.resize(n, 0.0);
+  restraint_strain.resize(n, 0.0);
 }
 
 namespace {
@@ -151,6 +153,20 @@ void Scene::set_wall_motion(int wall, WallMotion motion) {
   if (wall < 0 || wall >= static_cast<int>(impl_->walls.size()))
     throw ConfigError(expected("moving_wall: wall id", "an existing wall", wall));
   impl_->walls[wall].motion = std::move(motion);
+}
+
+int Scene::add_rebar_restraint(const RebarRestraintDef& r) {
+  impl_->check_not_initialized("rebars");
+  rheology::validate(r.law, "restraint");
+  if (r.bars.empty()) throw ConfigError("restraint: no bars given");
+  for (const auto& b : r.bars) {
+    check_positive("restraint: bar radius", b.radius);
+    if (!b.a.allFinite() || !b.b.allFinite() || (b.b - b.a).norm() == 0)
+      throw ConfigError("restraint: a bar axis has coincident or non-finite end points");
+    if (!(r.reach > b.radius)) throw ConfigError(expected("restraint.reach", "> bar radius " + std::to_string(b.radius), r.reach));
+  }
+  impl_->restraints.push_back(r);
+  return static_cast<int>(impl_->restraints.size()) - 1;
 }
 
 void Scene::add_fluid(int material, std::span<const Vec3> positions, const Vec3& velocity) {

@@ -26,6 +26,7 @@ struct Scene::Impl {
   Particles p;
   std::vector<MaterialDef> materials;
   std::vector<WallState> walls;
+  std::vector<RebarRestraintDef> restraints;
   mps::Domain domain;
   mps::LatticeConstants lc;
   mps::NeighbourList nbr;
@@ -59,6 +60,7 @@ struct Scene::Impl {
   void update_walls(double t_new, double dt);
   double choose_dt() const;
   void compute_rheology(double dt);
+  double restraint_stress(std::size_t i, double dt);  // Eq. 17 term; advances restraint_strain
   int solve_viscosity(double dt, StepReport& rep);
   int collision_guard(double dt);
   void free_surface();

@@ -119,13 +119,39 @@ void Scene::Impl::compute_rheology(double dt) {
     rheology::PointState st;
     st.shear_rate = gd;
     st.shear_strain = p.shear_strain[i];
-    if (need_normal_stress) st.normal_stress = (std::max(p.pressure[i], 0.0) + swp) / (1.0 + sw);
+    if (need_normal_stress) {
+      st.normal_stress = (std::max(p.pressure[i], 0.0) + swp) / (1.0 + sw);
+      if (!restraints.empty()) st.normal_stress = std::max(0.0, st.normal_stress + restraint_stress(i, dt));
+      p.normal_stress[i] = st.normal_stress;
+    }
     const auto r = rheology::evaluate(materials[p.material[i]].law, st);
     p.viscosity[i] = r.viscosity;
     p.preyield_viscosity[i] = r.preyield_viscosity;
     p.branch[i] = static_cast<std::int8_t>(r.branch);
   }
-  (void)dt;
+}
+
+namespace {
+double distance_to_segment(const Vec3& x, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double t = std::clamp((x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return (x - (a + t * ab)).norm();
+}
+}  // namespace
+
+// The shear strain counts from the moment the particle enters the interval of a bar set and is
+// reset when it leaves; the stress acts only inside. With several sets the first that holds the
+// particle applies.
+double Scene::Impl::restraint_stress(std::size_t i, double dt) {
+  const Vec3& x = p.position[i];
+  for (const auto& r : restraints)
+    for (const auto& bar : r.bars)
+      if (distance_to_segment(x, bar.a, bar.b) < r.reach) {
+        p.restraint_strain[i] += p.shear_rate[i] * dt;
+        return rheology::restraint_stress(r.law, p.restraint_strain[i]);
+      }
+  p.restraint_strain[i] = 0;
+  return 0;
 }
 
 // (rho_i/dt)(u*_i - u_i) - [div(eta grad u*)]_i = rho_i (g + f) + slip forces; one matrix, three

@@ -32,6 +32,8 @@ struct Particles {
   std::vector<double> shear_strain;    // gamma_i, accumulated while yielded
   std::vector<double> preyield_viscosity;  // Pa s
   std::vector<std::int8_t> branch;     // rheology::Branch
+  std::vector<double> normal_stress;   // sigma_n used by the law, Pa (incl. rebar restraint)
+  std::vector<double> restraint_strain;  // shear strain since entering a rebar interval (Eq. 17), -
 
   std::size_t size() const { return position.size(); }
   void resize(std::size_t n);

@@ -11,6 +11,7 @@
 
 #include "scc/core/types.hpp"
 #include "scc/rheology/law.hpp"
+#include "scc/rheology/rebar_restraint.hpp"
 #include "scc/sim/particles.hpp"
 
 namespace scc {
@@ -71,6 +72,19 @@ struct BoundaryParticles {
   std::vector<Vec3> position;     // m
   std::vector<Vec3> normal;       // unit, pointing into the fluid
   std::vector<std::int8_t> layer; // 1 = wall, 2.. = dummy
+};
+
+// Rebar restraint (paper Eq. 17): fluid "in the interval of rebars" -- within `reach` of a bar's
+// axis -- gets the extra normal stress -a g^2 + b g (g capped at gamma_f), where g is the shear
+// strain accumulated since the particle entered the interval (reset to 0 when it leaves).
+struct RebarAxis {
+  Vec3 a{0, 0, 0}, b{0, 0, 0};  // axis end points, m
+  double radius = 0.005;        // m, > 0
+};
+struct RebarRestraintDef {
+  rheology::RebarRestraint law;  // a, b (Pa), gamma_f (-)
+  double reach = 0;              // m, > radius: distance from a bar axis within which the restraint acts
+  std::vector<RebarAxis> bars;
 };
 
 // Scripted motion of a wall: displacement from its initial position as a function of time.
@@ -134,6 +148,8 @@ class Scene {
   int add_wall(const WallDef& def, const BoundaryParticles& particles);  // returns the wall id
   int wall_id(const std::string& name) const;         // -1 if unknown
   void set_wall_motion(int wall, WallMotion motion);
+  // Restraint between bars (the bars' particles are added as a wall separately). Returns its id.
+  int add_rebar_restraint(const RebarRestraintDef& def);
   // Adds fluid particles of a material with an initial velocity. Throws ConfigError if a position
   // is not finite, or if it lies closer than 0.5 l0 to an existing particle (overlap).
   void add_fluid(int material, std::span<const Vec3> positions, const Vec3& velocity = Vec3::Zero());
