@@ -27,9 +27,10 @@ std::string describe_value(lua_State* L, int idx) {
   int t = lua_type(L, idx);
   if (t == LUA_TNUMBER) return num(lua_tonumber(L, idx));
   if (t == LUA_TSTRING) {
-    size_t n = 0;
-    const char* s = lua_tolstring(L, idx, &n);
-    return "\"" + std::string(s, n < 60 ? n : 60) + "\"";
+    const char* s = lua_tostring(L, idx);
+    char buf[80];
+    std::snprintf(buf, sizeof buf, "\"%.60s\"", s);
+    return buf;
   }
   return lua_typename(L, t);
 }
@@ -68,8 +69,7 @@ void field_error(lua_State* L, const char* fname, const char* key, const char* e
 }
 
 void type_error(lua_State* L, const char* fname, const char* key, const char* expectation, int idx) {
-  Text got = text(describe_value(L, idx));
-  field_error(L, fname, key, expectation, got.s);
+  field_error(L, fname, key, expectation, luaL_typename(L, idx));
 }
 
 void raise(lua_State* L, const char* fname, const char* message) {
@@ -170,7 +170,8 @@ std::string read_string(lua_State* L, const char* fname, const char* key,
         used += static_cast<size_t>(w);
         first = false;
       }
-      type_error(L, fname, key, list, -1);
+      Text got = text(describe_value(L, -1));
+      field_error(L, fname, key, list, got.s);
     }
   }
   std::string out = s;  // copied before any further call that could raise

@@ -37,7 +37,7 @@ struct Range {
 // Raises "<fname>: <key>: expected <expectation>, got <got>". Never returns.
 [[noreturn]] void field_error(lua_State* L, const char* fname, const char* key, const char* expectation,
                               const char* got);
-// Same, with `got` = the Lua type name of the value at `idx`.
+// Same, with `got` = the Lua type name of the value at `idx` ("got string").
 [[noreturn]] void type_error(lua_State* L, const char* fname, const char* key, const char* expectation,
                              int idx);
 // Raises "<fname>: <message>". Never returns.

@@ -60,7 +60,7 @@ int l_param(lua_State* L) {
   }
   char what[32];
   std::snprintf(what, sizeof what, "a %s", lua_typename(L, want));
-  type_error(L, fname, name, what, 4);
+  value_error(L, fname, name, what, 4);
 }
 
 // scc.output_dir([name]): the output directory (sccflow --out, default "out"), created if missing;

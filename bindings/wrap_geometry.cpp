@@ -199,7 +199,7 @@ int l_formwork(lua_State* L) {
 
 int l_lbox(lua_State* L) {
   const char* fname = "scc.geometry.lbox";
-  if (lua_isnoneornil(L, 1)) lua_newtable(L), lua_replace(L, 1);
+  if (lua_isnoneornil(L, 1)) lua_settop(L, 0), lua_newtable(L);  // all defaults
   check_def_table(L, 1, fname,
                   {"dim", "spacing", "layers", "width", "vertical_length", "vertical_height", "horizontal_length",
                    "h_room", "horizontal_top"});
@@ -241,7 +241,7 @@ int l_lbox(lua_State* L) {
 
 int l_rebar_rows(lua_State* L) {
   const char* fname = "scc.geometry.rebar_rows";
-  if (lua_isnoneornil(L, 1)) lua_newtable(L), lua_replace(L, 1);
+  if (lua_isnoneornil(L, 1)) lua_settop(L, 0), lua_newtable(L);  // all defaults
   check_def_table(L, 1, fname,
                   {"axis", "along", "count", "diameter", "clear_spacing", "center", "from", "to", "rows"});
   geometry::RebarRowsDef def;

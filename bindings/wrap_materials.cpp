@@ -228,7 +228,7 @@ void read_material(lua_State* L, int idx, const char* fname, MaterialDef& out) {
     for (const char* k : kModels)
       if (m && std::strcmp(k, m) == 0) ok = true;
     if (!ok)
-      type_error(L, fname, "model", "one of \"newtonian\", \"bingham\", \"vgm\", \"mortar\", \"ca_assembly\"", -1);
+      value_error(L, fname, "model", "one of \"newtonian\", \"bingham\", \"vgm\", \"mortar\", \"ca_assembly\"", -1);
     std::snprintf(model, sizeof model, "%s", m);
   }
   lua_pop(L, 1);
@@ -274,7 +274,7 @@ void read_material(lua_State* L, int idx, const char* fname, MaterialDef& out) {
       const char* m = lua_type(L, -1) == LUA_TSTRING ? lua_tostring(L, -1) : "";
       if (std::strcmp(m, "friction") == 0) l.mode = YieldMode::friction;
       else if (std::strcmp(m, "scaled_eq16") == 0) l.mode = YieldMode::scaled_eq16;
-      else type_error(L, fname, "mode", "one of \"friction\", \"scaled_eq16\"", -1);
+      else value_error(L, fname, "mode", "one of \"friction\", \"scaled_eq16\"", -1);
     }
     lua_pop(L, 1);
     l.friction_coefficient = num("friction_coefficient", l.friction_coefficient);

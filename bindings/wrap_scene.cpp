@@ -32,6 +32,15 @@ RunSettings& run_settings() {
   return s;
 }
 
+void value_error(lua_State* L, const char* fname, const char* key, const char* expectation, int idx) {
+  char got[96];
+  int t = lua_type(L, idx);
+  if (t == LUA_TSTRING) std::snprintf(got, sizeof got, "\"%.60s\"", lua_tostring(L, idx));
+  else if (t == LUA_TNUMBER) std::snprintf(got, sizeof got, "%.6g", lua_tonumber(L, idx));
+  else std::snprintf(got, sizeof got, "%s", luaL_typename(L, idx));
+  field_error(L, fname, key, expectation, got);
+}
+
 namespace {
 
 constexpr const char* kSceneMeta = "scc.scene";
@@ -170,7 +179,7 @@ void read_slip(lua_State* L, int opts, const char* fname, WallDef& wd) {
     } else if (std::strcmp(s, "free_slip") == 0) {
       wd.slip = WallSlip::free_slip;
     } else {
-      type_error(L, fname, "slip", expectation, v);
+      value_error(L, fname, "slip", expectation, v);
     }
   } else if (t == LUA_TTABLE) {
     char where[96];
@@ -180,7 +189,7 @@ void read_slip(lua_State* L, int opts, const char* fname, WallDef& wd) {
     wd.slip_yield = get_number(L, v, where, "tau_sy", 0, Range::at_least(0));
     wd.slip_viscosity = get_number(L, v, where, "eta_s", 0, Range::at_least(0));
   } else {
-    type_error(L, fname, "slip", expectation, v);
+    value_error(L, fname, "slip", expectation, v);
   }
   lua_pop(L, 1);
 }
@@ -217,6 +226,7 @@ void read_wall_name(lua_State* L, int opts, const char* fname, SceneBox& box, Wa
 int add_wall(lua_State* L, SceneBox& box, WallArgs& a, const char* fname) {
   int id = protect(L, fname, [&] { return box.scene->add_wall(a.def, a.particles); });
   push_wall_handle(L, a.def.name.c_str(), id, a.particles.position.size());
+  a = WallArgs{};  // free the particle arrays now, not when the collector gets to the scratch
   return 1;
 }
 
@@ -358,7 +368,7 @@ int scene_walls(lua_State* L) {
   check_def_table(L, 3, fname, {"name", "slip", "layers"});
   WallArgs& a = scratch<WallArgs>(L);
   if (!is_formwork(L, 2) && !is_solid(L, 2))
-    type_error(L, fname, "formwork", "a formwork or a solid (scc.geometry)", 2);
+    value_error(L, fname, "formwork", "a formwork or a solid (scc.geometry)", 2);
   a.formwork = check_formwork(L, 2, fname);
   read_wall_name(L, 3, fname, box, a, "walls");
   read_slip(L, 3, fname, a.def);
@@ -376,7 +386,7 @@ int scene_solid_wall(lua_State* L) {
   opt_table(L, 3);
   check_def_table(L, 3, fname, {"name", "slip", "layers", "hidden_region"});
   WallArgs& a = scratch<WallArgs>(L);
-  if (!is_solid(L, 2)) type_error(L, fname, "solid", "a solid (scc.geometry)", 2);
+  if (!is_solid(L, 2)) value_error(L, fname, "solid", "a solid (scc.geometry)", 2);
   a.solid = check_solid(L, 2, fname);
   read_wall_name(L, 3, fname, box, a, "solid");
   read_slip(L, 3, fname, a.def);
@@ -571,6 +581,7 @@ int scene_fill(lua_State* L) {
     box.scene->add_fluid(material, a.points, velocity);
   });
   lua_pushinteger(L, static_cast<lua_Integer>(a.points.size()));
+  a = FillArgs{};
   return 1;
 }
 
@@ -622,6 +633,7 @@ int scene_add_particles(lua_State* L) {
   }
   protect(L, fname, [&] { box.scene->add_fluid(material, pts, velocity); });
   lua_pushinteger(L, static_cast<lua_Integer>(pts.size()));
+  pts = std::vector<Vec3>{};
   return 1;
 }
 
@@ -912,6 +924,8 @@ int scene_run(lua_State* L) {
       lua_setfield(L, -2, "probes_csv");
     }
   }
+  a.series.clear();
+  a.csv.reset();  // closes the CSV file now
   return 1;
 }
 
@@ -989,7 +1003,7 @@ int scene_flow_front(lua_State* L) {
     if (s && std::strcmp(s, "x") == 0) axis = 0;
     else if (s && std::strcmp(s, "y") == 0) axis = 1;
     else if (s && std::strcmp(s, "z") == 0 && dim_of(box) == 3) axis = 2;
-    else type_error(L, fname, "axis", dim_of(box) == 3 ? "\"x\", \"y\" or \"z\"" : "\"x\" or \"y\"", -1);
+    else value_error(L, fname, "axis", dim_of(box) == 3 ? "\"x\", \"y\" or \"z\"" : "\"x\" or \"y\"", -1);
   }
   lua_pop(L, 1);
   long sign = get_integer(L, 2, fname, "sign", 1);
@@ -1028,7 +1042,7 @@ int scene_field(lua_State* L) {
   bool fluid_only = false;
   if (!lua_isnoneornil(L, 3)) {
     if (lua_type(L, 3) != LUA_TSTRING || std::strcmp(lua_tostring(L, 3), "fluid") != 0)
-      type_error(L, fname, "which", "\"fluid\" or nothing", 3);
+      value_error(L, fname, "which", "\"fluid\" or nothing", 3);
     fluid_only = true;
   }
   const Particles& p = box.scene->particles();
@@ -1064,7 +1078,7 @@ int scene_field(lua_State* L) {
   else if (is("y")) { kind = derived; derived_axis = 5; }
   else if (is("z")) { kind = derived; derived_axis = 6; }
   else {
-    type_error(L, fname, "name",
+    value_error(L, fname, "name",
                "one of position, velocity, normal, pressure, density, number_density, viscosity, shear_rate, "
                "shear_strain, preyield_viscosity, surface, branch, material, wall, kind, vx, vy, vz, speed, "
                "x, y, z",

@@ -30,6 +30,9 @@ void register_scene(lua_State* L);
 // Adds scc.materials (paper parameter sets as Lua tables) to the module table at the top.
 void register_materials(lua_State* L);
 
+// Like type_error (lua_util.hpp), but `got` shows numbers and strings by value ("got \"sticky\"").
+[[noreturn]] void value_error(lua_State* L, const char* fname, const char* key, const char* expectation, int idx);
+
 // Reads scene:material's definition table at `idx` into a MaterialDef (raises a Lua error naming
 // `fname` and the key on bad input). The caller owns `out` in Lua-managed memory (see wrap_scene.cpp).
 void read_material(lua_State* L, int idx, const char* fname, MaterialDef& out);

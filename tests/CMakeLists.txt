@@ -15,7 +15,8 @@ find_program(LUA_INTERPRETER NAMES lua5.4 REQUIRED)
 set(SCC_LUA_ENV
     "LUA_CPATH=${PROJECT_BINARY_DIR}/?.so;;"
     "LUA_PATH=${PROJECT_SOURCE_DIR}/scripts/?.lua;${PROJECT_SOURCE_DIR}/scripts/?/init.lua;${PROJECT_SOURCE_DIR}/scripts/lib/?.lua;;"
-    "SCC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    "SCC_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    "SCC_BINARY_DIR=${PROJECT_BINARY_DIR}")
 file(GLOB SCC_LUA_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lua/test_*.lua)
 foreach(script ${SCC_LUA_TESTS})
   get_filename_component(name ${script} NAME_WE)

@@ -45,6 +45,7 @@ bool in_any(const std::vector<Solid>& solids, const Vec3& p) {
 struct Depth {
   double d = -1;
   Vec3 closest{0, 0, 0};
+  const Solid* solid = nullptr;  // the solid that gave d
 };
 Depth depth_in(const std::vector<Solid>& solids, const Vec3& p) {
   Depth best;
@@ -52,18 +53,18 @@ Depth depth_in(const std::vector<Solid>& solids, const Vec3& p) {
     if (!s.contains(p)) continue;
     Vec3 q = s.closest_point(p);
     double d = (q - p).norm();
-    if (d > best.d) best = {d, q};
+    if (d > best.d) best = {d, q, &s};
   }
   return best;
 }
 
 // Distance from p (outside every solid) to the union, with the closest point.
 Depth nearest_of(const std::vector<Solid>& solids, const Vec3& p) {
-  Depth best{HUGE_VAL, p};
+  Depth best{HUGE_VAL, p, nullptr};
   for (const Solid& s : solids) {
     Vec3 q = s.closest_point(p);
     double d = (q - p).norm();
-    if (d < best.d) best = {d, q};
+    if (d < best.d) best = {d, q, &s};
   }
   return best;
 }
@@ -158,7 +159,7 @@ BoundaryParticles sample_walls(const Formwork& fw, const Lattice& lat, int layer
       // Inside the cavity: a particle only if it is inside an obstacle near the obstacle's surface.
       Depth d = depth_in(fw.obstacles, p);
       if (d.d < 0 || d.d > reach) continue;
-      push(out, p, unit_toward(p, d.closest, p - centre(fw.obstacles.front().bounds())), layer_of(d.d, h));
+      push(out, p, unit_toward(p, d.closest, p - centre(d.solid->bounds())), layer_of(d.d, h));
       continue;
     }
     if (in_any(fw.openings, p)) continue;
@@ -318,8 +319,7 @@ Lbox lbox(const LboxDef& def) {
   positive("vertical_length", def.vertical_length);
   positive("vertical_height", def.vertical_height);
   if (!(def.h_room > 0 && def.h_room < def.vertical_height))
-    throw ConfigError(expected("h_room", "in (0, vertical_height = " + std::to_string(def.vertical_height) + ")",
-                               def.h_room));
+    throw ConfigError(expected("h_room", "in (0, vertical_height)", def.h_room));
   const double t = def.layers * def.spacing;  // gate and wall thickness
   if (!(def.horizontal_length > t) || !std::isfinite(def.horizontal_length))
     throw ConfigError(expected("horizontal_length", "> layers * spacing", def.horizontal_length));

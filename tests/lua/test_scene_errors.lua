@@ -20,7 +20,7 @@ end
 
 -- scene definition
 fails(function() scc.scene{ spacing = -1 } end, "scc.scene: spacing: expected > 0, got -1")
-fails(function() scc.scene{ spacing = "a" } end, 'scc.scene: spacing: expected a number, got "a"')
+fails(function() scc.scene{ spacing = "a" } end, 'scc.scene: spacing: expected a number, got string')
 fails(function() scc.scene{ dim = 4 } end, "scc.scene: dim: expected in [2, 3], got 4")
 fails(function() scc.scene{ pressure_solver = "lu" } end,
       'scc.scene: pressure_solver: expected one of "cg", "cholmod", got "lu"')
@@ -40,6 +40,7 @@ fails(function() scene:material{ name = "p", model = "bingham", yield = 3 } end,
       "scene:material: unknown key 'yield' for model \"bingham\"")
 fails(function() scene:material{ name = "p", model = "bingham", yield_stress = -5 } end,
       "scene:material: yield_stress: expected >= 0, got -5")
+fails(function() scene:material{ name = "p", density = {} } end, "scene:material: density: expected a number, got table")
 fails(function() scene:material{ name = "p", density = 0 } end, "scene:material: density: expected > 0, got 0")
 fails(function() scene:material{ density = 1000 } end, "scene:material: name: expected a string, got nil")
 fails(function() scene:material{ name = "p", model = "ca_assembly", mode = "eq99" } end,
@@ -76,7 +77,7 @@ scene:add_particles(water, { 0.0, 0.0, 0.01, 0.0, 0.0, 0.01, 0.01, 0.01 })
 fails(function() scene:run{ t_end = -1 } end, "scene:run: t_end: expected > 0, got -1")
 fails(function() scene:run{ stop = "never" } end, 'scene:run: stop: expected one of "time", "rest", got "never"')
 fails(function() scene:run{ t_ned = 1 } end, "scene:run: unknown key 't_ned'")
-fails(function() scene:run{ on_step = 3 } end, "scene:run: on_step: expected a function(info), got 3")
+fails(function() scene:run{ on_step = 3 } end, "scene:run: on_step: expected a function(info), got number")
 fails(function() scene:run{ probes = { csv = "x.csv" } } end, "scene:run: probes: every: expected a number, got nil")
 fails(function() scene:run{ probes = { every = 0.1, columns = { h = 1 } } } end, "scene:run: probes: columns: expected")
 fails(function() scene:box_stats{ min = { 0, 0 }, max = { 1, 1 }, field = "colour" } end, "scene:box_stats:")

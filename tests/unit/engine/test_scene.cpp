@@ -39,7 +39,9 @@ std::unique_ptr<Scene> tank_scene(const rheology::Law& law, int threads = 1, int
   d.threads = threads;
   auto s = std::make_unique<Scene>(d);
   const auto t = make_tank(nx, ny, wx, ny + 10, d.spacing);
-  s->add_wall(WallDef{"tank"}, t.walls);
+  WallDef wd;
+  wd.name = "tank";
+  s->add_wall(wd, t.walls);
   const int m = s->add_material(MaterialDef{"fluid", 1000, law});
   s->add_fluid(m, t.fluid);
   return s;

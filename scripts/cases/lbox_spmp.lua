@@ -1,0 +1,56 @@
+-- The paper's L-box with rebars, SPMP (one concrete particle kind, simplified VGM, Eqs. 4-7), wall
+-- slip (Eq. 18) and rebar restraint (Eq. 17) with the Table 4 constants of concrete No. 1 or No. 2.
+-- Runs until the flow stops; prints the heights at I-IV, the flow time and the wall time.
+--   sccflow scripts/cases/lbox_spmp.lua --set series=2 --set spacing=0.01
+local scc = require "scc"
+local lbox = require "lib.lbox"
+
+local series = scc.param("series", 1)            -- 1: crushed stone, 2: LCA
+local spacing = scc.param("spacing", 0.02)        -- m (the paper: 0.01; 0.02 runs in minutes)
+local t_end = scc.param("t_end", 30)              -- s, upper bound; the run stops at rest
+local rest = scc.param("rest_energy", 2e-6)       -- J/kg, mean 0.5|u|^2 below which the flow has stopped
+local out = scc.param("output", scc.output_dir() .. "/lbox_spmp_" .. series .. ".h5")
+
+-- Table 4 (VGM, slip, restraint) and Table 2 (density) of the series.
+local row = series == 1 and "concrete_1" or "concrete_2"
+local density = series == 1 and 2300 or 1876
+local material = scc.materials.table4(row)
+material.name = "concrete_" .. series
+material.density = density
+local consts = { -- Table 4: slip (eta_s, tau_sy), restraint (a, b) and gamma_f
+  [1] = { eta_s = 4.36, tau_sy = 148, a = 1090, b = 1180, gamma_f = 0.76 },
+  [2] = { eta_s = 4.36, tau_sy = 145, a = 1100, b = 1200, gamma_f = 0.38 },
+}
+local c = consts[series] or error("series: expected 1 or 2, got " .. tostring(series))
+
+local scene, info = lbox.build(material, {
+  spacing = spacing,
+  wall_slip = { tau_sy = c.tau_sy, eta_s = c.eta_s },
+  restraint = { a = c.a, b = c.b, gamma_f = c.gamma_f },
+  scene = { dt_max = scc.param("dt_max", 2e-3), courant = 0.2 },
+})
+print(string.format("L-box SPMP, concrete No. %d: %d particles of %.0f mm, %s", series, info.fluid,
+                    spacing * 1000, tostring(scene)))
+
+local result = scene:run{
+  t_end = t_end, stop = "rest", rest_energy = rest, rest_min_time = info.options.gate_time + 0.5,
+  output = out, every = 0.25, case_name = "lbox_spmp_" .. series,
+  probes = { every = 0.1, csv = scc.output_dir() .. "/lbox_spmp_" .. series .. "_heights.csv",
+             columns = {
+               { "h_I", function(s) return lbox.heights(s, info)[1] end },
+               { "h_II", function(s) return lbox.heights(s, info)[2] end },
+               { "h_III", function(s) return lbox.heights(s, info)[3] end },
+               { "h_IV", function(s) return lbox.heights(s, info)[4] end },
+               { "front", function(s) return s:flow_front{ axis = "x", sign = 1 } end },
+               { "kinetic_energy", function(s) return s:kinetic_energy() end },
+             } },
+}
+local h = lbox.heights(scene, info)
+print(string.format("stopped (%s) at t = %.2f s after %d steps; wall time %.1f s", result.stop_reason,
+                    result.time, result.steps, result.wall_time))
+print(string.format("heights [mm]  I %.1f  II %.1f  III %.1f  IV %.1f", h[1] * 1000, h[2] * 1000, h[3] * 1000, h[4] * 1000))
+for _, z in ipairs(lbox.zones(scene, info)) do
+  print(string.format("zone %s: height %.1f mm, particles upper %d lower %d", z.name, z.height * 1000, z.upper, z.lower))
+end
+print("run written to " .. tostring(result.output) .. " (open the .xmf beside it in ParaView)")
+return { heights = h, result = result }

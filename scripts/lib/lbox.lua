@@ -1,0 +1,128 @@
+-- The paper's L-box with rebars (section 3.3), shared by the L-box cases.
+--
+-- What the paper's missing Fig. 9 would have given is chosen here, each as a named parameter that a
+-- case may override (docs/lbox.md gives the reasons):
+--   h_room        0.15 m   height of the horizontal room (the standard L-box channel); open top
+--   rows_x        0.4, 0.6, 0.8 m  the three rebar rows, 200 mm apart, the last 200 mm before the end
+--   bars          vertical round bars, 10 mm, floor to h_room, 3 per row, 42.5 mm clear
+--                 (4 x 42.5 + 3 x 10 = 200 mm: gaps wall-bar-bar-bar-wall are all 42.5 mm)
+--   positions     heights I-IV at x = 0.125, 0.375, 0.625, 0.875 m on the centre line y = 0.1 m
+--   zones         A-D: x in [0, .25], [.25, .5], [.5, .75], [.75, 1.0] m (the vertical room is in A);
+--                 upper/lower layer split at half the zone's mean surface height
+--   gate          lifted linearly by `gate_lift` = 0.2 m within `gate_time` = 2.5 s
+--   restraint     Eq. 17 acts within reach = r + clear/2 = 26.25 mm of a bar axis: the whole gap
+local scc = require "scc"
+
+local M = {}
+
+M.defaults = {
+  dim = 3,
+  spacing = 0.010,          -- m, the paper's 10 mm particles
+  h_room = 0.15,            -- m
+  horizontal_top = false,
+  rows_x = {0.4, 0.6, 0.8}, -- m
+  bar_diameter = 0.010,     -- m
+  bar_clear = 0.0425,       -- m
+  bars_per_row = 3,
+  rebars = true,
+  positions = {0.125, 0.375, 0.625, 0.875},  -- m, I-IV
+  zones = {{0.0, 0.25}, {0.25, 0.5}, {0.5, 0.75}, {0.75, 1.0}},  -- m, A-D
+  gate_lift = 0.2,          -- m
+  gate_time = 2.5,          -- s
+  wall_slip = nil,          -- nil: no slip; or {tau_sy =, eta_s =} (Eq. 18)
+  bar_slip = nil,
+  restraint = nil,          -- nil: none; or {a =, b =, gamma_f =} (Eq. 17)
+}
+
+local function merged(opts)
+  local o = {}
+  for k, v in pairs(M.defaults) do o[k] = v end
+  for k, v in pairs(opts or {}) do
+    if M.defaults[k] == nil and k ~= "wall_slip" and k ~= "bar_slip" and k ~= "restraint"
+       and k ~= "scene" then
+      error("lbox: unknown option '" .. tostring(k) .. "'", 3)
+    end
+    o[k] = v
+  end
+  return o
+end
+
+-- Builds the scene: walls, gate, rebars, and `material` filling the vertical room.
+-- Returns scene and a table with the geometry and the probes.
+function M.build(material, opts)
+  local o = merged(opts)
+  local l0 = o.spacing
+  local scene_def = { dim = o.dim, spacing = l0 }
+  for k, v in pairs(o.scene or {}) do scene_def[k] = v end
+  local scene = scc.scene(scene_def)
+  local box = scc.geometry.lbox{ dim = o.dim, spacing = l0, h_room = o.h_room, horizontal_top = o.horizontal_top }
+  scene:walls(box.formwork, { name = "formwork", slip = o.wall_slip or "no_slip" })
+  scene:solid_wall(box.gate, { name = "gate", slip = o.wall_slip or "no_slip", hidden_region = box.gate_slot })
+  local lift, T = o.gate_lift, o.gate_time
+  scene:moving_wall("gate", { displacement = function(t)
+    local z = lift * math.min(t / T, 1.0)
+    if o.dim == 3 then return 0, 0, z else return 0, z end
+  end })
+  local bars
+  if o.rebars then
+    if o.dim == 3 then
+      bars = scc.geometry.rebar_rows{ axis = "z", along = "y", count = o.bars_per_row, diameter = o.bar_diameter,
+                                      clear_spacing = o.bar_clear, center = 0.1, from = 0, to = o.h_room, rows = o.rows_x }
+    else
+      -- 2D: one bar of each row crosses the plane (a disc); the clear gap is kept above it.
+      local list = {}
+      for _, x in ipairs(o.rows_x) do
+        list[#list + 1] = scc.geometry.bar{ center = { x, o.h_room - o.bar_clear - o.bar_diameter / 2 }, radius = o.bar_diameter / 2 }
+      end
+      bars = list
+    end
+    local r
+    if o.restraint then
+      r = { a = o.restraint.a, b = o.restraint.b, gamma_f = o.restraint.gamma_f,
+            reach = o.bar_diameter / 2 + o.bar_clear / 2 }
+    end
+    scene:rebars(bars, { name = "rebars", slip = o.bar_slip or "no_slip", restraint = r })
+  end
+  local mat = scene:material(material)
+  local n = scene:fill(box.vertical_room, mat, { formwork = box.formwork, exclude = { box.gate }, bars = bars })
+  local info = { box = box, bars = bars, options = o, fluid = n, material = mat }
+  return scene, info
+end
+
+-- Surface heights at I-IV (m above the floor), NaN where no concrete is.
+function M.heights(scene, info)
+  local o, h = info.options, {}
+  local r = o.spacing * 1.5
+  for k, x in ipairs(o.positions) do
+    if o.dim == 3 then h[k] = scene:surface_height{ x = x, y = 0.1, radius = r }
+    else h[k] = scene:surface_height{ x = x, radius = r } end
+  end
+  return h
+end
+
+-- Per zone: particle count in the upper and lower layer (split at half the zone's mean height),
+-- and the mean of `field` there. For SPMP the counts show where the concrete went; with CA
+-- particles (DPMP) the same probe per material gives the CA fraction.
+function M.zones(scene, info, material)
+  local o, out = info.options, {}
+  local up = o.dim == 3 and 3 or 2
+  for k, z in ipairs(o.zones) do
+    local x0, x1 = z[1], z[2]
+    local lo, hi = { x0, -1, -1 }, { x1, 1, 1 }
+    if o.dim == 2 then lo, hi = { x0, -1, -1 }, { x1, 2, 1 } else hi = { x1, 1, 2 } end
+    local xs = (x0 + x1) / 2
+    local H = (o.dim == 3) and scene:surface_height{ x = xs, y = 0.1, radius = (x1 - x0) / 2 }
+                            or scene:surface_height{ x = xs, radius = (x1 - x0) / 2 }
+    if H ~= H then H = 0 end
+    local split = H / 2
+    local lower_hi, upper_lo = { hi[1], hi[2], hi[3] }, { lo[1], lo[2], lo[3] }
+    lower_hi[up] = split
+    upper_lo[up] = split
+    local lower = scene:box_stats{ min = lo, max = lower_hi, field = "count", material = material }
+    local upper = scene:box_stats{ min = upper_lo, max = hi, field = "count", material = material }
+    out[k] = { name = string.char(64 + k), height = H, lower = lower.count, upper = upper.count }
+  end
+  return out
+end
+
+return M

@@ -1,0 +1,76 @@
+-- The sccflow program: --set into params / scc.param, --max-steps, --out, exit codes and messages.
+local bindir = os.getenv("SCC_BINARY_DIR")
+assert(bindir, "SCC_BINARY_DIR must name the build directory (tests/CMakeLists.txt sets it)")
+local sccflow = bindir .. "/sccflow"
+
+local tmp = os.tmpname()
+local function write(path, text)
+  local f = assert(io.open(path, "w"))
+  f:write(text)
+  f:close()
+end
+local function read(path)
+  local f = io.open(path, "r")
+  if not f then return nil end
+  local s = f:read("a")
+  f:close()
+  return s
+end
+-- runs sccflow with the given argument string; returns exit code, stdout, stderr
+local function run(args)
+  local ok, how, code = os.execute(("%q %s >%q 2>%q"):format(sccflow, args, tmp .. ".out", tmp .. ".err"))
+  assert(how == "exit", "sccflow did not exit normally")
+  return code, read(tmp .. ".out"), read(tmp .. ".err")
+end
+
+-- --help
+local code, out = run("--help")
+assert(code == 0 and out:find("usage: sccflow", 1, true), "help")
+-- a bad command line: exit 2, one line
+local err
+code, _, err = run("--frobnicate")
+assert(code == 2 and err == "sccflow: error: unknown option '--frobnicate' (see sccflow --help)\n", err)
+code, _, err = run("--max-steps -3 x.lua")
+assert(code == 2 and err:find("--max-steps: expected an integer >= 0", 1, true), err)
+code, _, err = run(tmp .. "_missing.lua")
+assert(code == 1 and err:find("sccflow: error: cannot open script", 1, true), err)
+
+-- params and scc.param
+local case = tmp .. "_case.lua"
+write(case, [[
+local scc = require "scc"
+local f = assert(io.open(params.result, "w"))
+f:write(math.type(params.n), " ", params.n, " ", params.label, " ", tostring(scc.param("flag", false)), " ",
+        scc.param("missing", 7), " ", scc.param("n", 0) + 1, " ", scc.output_dir(), " ", scc.output_dir("a.h5"), "\n")
+local ok, e = pcall(function() return scc.param("label", 1) end)
+f:write(e, "\n")
+-- a tiny scene: --max-steps caps the run
+local s = scc.scene{ dim = 2, spacing = 0.01 }
+local w = s:material{ name = "w" }
+s:add_particles(w, { 0.005, 0.005, 0.015, 0.005 })
+local r = s:run{ t_end = 100 }
+f:write(r.steps, " ", r.stop_reason, "\n")
+f:close()
+]])
+local result = tmp .. "_result.txt"
+local outdir = tmp .. "_outdir"
+code, out, err = run(("%q --set n=42 --set label=abc --set flag=true --set result=%q --max-steps 3 --quiet --out %q")
+                     :format(case, result, outdir))
+assert(code == 0, "case failed: " .. tostring(err))
+assert(err == "", "--quiet: nothing on stderr, got: " .. err)
+local lines = {}
+for l in read(result):gmatch("[^\n]+") do lines[#lines + 1] = l end
+assert(lines[1] == ("integer 42 abc true 7 43 %s %s/a.h5"):format(outdir, outdir), lines[1])
+assert(lines[2]:find("scc.param: label: expected a number, got \"abc\"", 1, true), lines[2])
+assert(lines[3] == "3 steps", lines[3])
+
+-- an error in the script: exit 1, "sccflow: error: <file>:<line>: <message>"
+local bad = tmp .. "_bad.lua"
+write(bad, 'local scc = require "scc"\nlocal s = scc.scene{ spacing = -2 }\n')
+code, _, err = run(("%q --quiet"):format(bad))
+assert(code == 1, "exit code " .. tostring(code))
+assert(err == ("sccflow: error: %s:2: scc.scene: spacing: expected > 0, got -2\n"):format(bad), err)
+
+for _, p in ipairs{ tmp, tmp .. ".out", tmp .. ".err", case, result, bad } do os.remove(p) end
+os.remove(outdir)
+print("test_cli: ok")

@@ -1,0 +1,98 @@
+local g = require("scc").geometry
+local function err(f, ...)
+  local ok, msg = pcall(f, ...)
+  assert(not ok, "expected an error")
+  return msg
+end
+local function expect_err(pattern, f, ...)
+  local msg = err(f, ...)
+  if not msg:find(pattern, 1, true) then error("message '" .. msg .. "' lacks '" .. pattern .. "'", 2) end
+  print("ok error: " .. msg)
+end
+
+local b = g.box{min = {0, 0, 0}, max = {0.1, 0.1, 0.1}}
+assert(b:contains(0.05, 0.05, 0.05))
+assert(not b:contains(0.2, 0.05, 0.05))
+assert(b:contains{0.05, 0.05, 0.05})
+assert(math.abs(b:distance(0.2, 0.05, 0.05) - 0.1) < 1e-12)
+assert(math.abs(b:volume() - 1e-3) < 1e-15)
+local bb = b:bounds()
+assert(bb.max[3] == 0.1 and bb.min[1] == 0)
+print(tostring(b))
+local x, y, z = b:closest_point(0.05, 0.05, 0.3)
+assert(x == 0.05 and z == 0.1)
+local b2 = g.box{min = {0, 0}, max = {0.1, 0.1}}
+assert(b2:contains(0.05, 0.05))
+assert(math.abs(b2:volume() - 0.01) < 1e-15, b2:volume())
+local ob = g.open_box{min = {0, 0, 0}, max = {1, 1, 1}}
+print(tostring(ob), #ob:openings())
+assert(#ob:cavity() == 1 and #ob:openings() == 1)
+local c = g.cylinder{a = {0, 0, 0}, b = {0, 0, 1}, radius = 0.1}
+assert(math.abs(c:volume() - math.pi * 0.01) < 1e-12)
+local disc = g.cylinder{center = {0.5, 0.5}, radius = 0.1}
+assert(disc:contains(0.55, 0.5))
+local f = g.frustum{a = {0, 0, 0}, b = {0, 0, 0.3}, radius_a = 0.1, radius_b = 0.05}
+print(tostring(f))
+local fw = g.formwork{cavity = {b}, obstacles = c}
+print(tostring(fw))
+local lb = g.lbox{spacing = 0.01}
+print(tostring(lb.formwork), tostring(lb.gate), lb.gate_slot.min[1], lb.gate_slot.max[3], lb.h_room, lb.horizontal_top)
+assert(math.abs(lb.vertical_room:volume() - 0.024) < 1e-12)
+local lb2 = g.lbox{dim = 2}
+assert(lb2.dim == 2)
+local lbd = g.lbox()
+assert(lbd.spacing == 0.01)
+local rows = g.rebar_rows{}
+assert(#rows == 9, #rows)
+print(tostring(rows), rows:get(2).a[2], rows:get(2).radius)
+local r2 = g.rebar_rows{axis = "z", along = "y", rows = {0.5}, count = 2}
+assert(#r2 == 2)
+local bar = g.bar{a = {0, 0, 0}, b = {0, 0, 1}, radius = 0.005}
+assert(#bar == 1)
+-- write + mesh round trip
+local path = os.tmpname() .. ".off"
+b:write(path)
+local m = g.mesh{file = path}
+assert(m:contains(0.05, 0.05, 0.05) and not m:contains(0.15, 0.05, 0.05))
+local mt = g.mesh{file = path, translate = {1, 0, 0}}
+assert(mt:contains(1.05, 0.05, 0.05))
+print(tostring(m))
+os.remove(path)
+
+-- errors
+expect_err("scc.geometry.box: min: expected a table of 2 or 3 numbers, got string", g.box, {min = "a", max = {1, 1, 1}})
+expect_err("scc.geometry.box: max: expected 3 numbers like min, got 2", g.box, {min = {0, 0, 0}, max = {1, 1}})
+expect_err("scc.geometry.box: max: expected max > min", g.box, {min = {0, 0, 0}, max = {1, 0, 1}})
+expect_err("scc.geometry.box: unknown key 'mx'", g.box, {min = {0, 0, 0}, mx = {1, 1, 1}})
+expect_err("scc.geometry.box: expected a definition table, got no value", g.box)
+expect_err("scc.geometry.cylinder: radius: expected > 0, got -1", g.cylinder, {a = {0, 0, 0}, b = {0, 0, 1}, radius = -1})
+expect_err("scc.geometry.cylinder: radius: expected a number, got nil", g.cylinder, {a = {0, 0, 0}, b = {0, 0, 1}})
+expect_err("scc.geometry.cylinder: b: expected a point other than a", g.cylinder, {a = {0, 0, 0}, b = {0, 0, 0}, radius = 1})
+expect_err("scc.geometry.frustum: radius_a: expected >= 0, got -0.1", g.frustum, {a = {0, 0, 0}, b = {0, 0, 1}, radius_a = -0.1, radius_b = 1})
+expect_err("scc.geometry.mesh: file: expected a file name (string), got nil", g.mesh, {})
+expect_err("scc.geometry.mesh: mesh: cannot open file: /nonexistent.off", g.mesh, {file = "/nonexistent.off"})
+expect_err("scc.geometry.lbox: h_room: expected in (0, vertical_height", g.lbox, {h_room = 0.7})
+expect_err("scc.geometry.lbox: dim: expected in [2, 3], got 4", g.lbox, {dim = 4})
+expect_err("scc.geometry.lbox: spacing: expected > 0, got 0", g.lbox, {spacing = 0})
+expect_err("scc.geometry.lbox: horizontal_top: expected a boolean, got string", g.lbox, {horizontal_top = "yes"})
+expect_err("scc.geometry.lbox: unknown key 'hroom'", g.lbox, {hroom = 0.1})
+expect_err("scc.geometry.rebar_rows: axis: expected one of \"x\", \"y\", \"z\", got \"w\"", g.rebar_rows, {axis = "w"})
+expect_err("scc.geometry.rebar_rows: along: expected an axis other than axis", g.rebar_rows, {axis = "y", along = "y"})
+expect_err("scc.geometry.rebar_rows: count: expected an integer, got 1.5", g.rebar_rows, {count = 1.5})
+expect_err("scc.geometry.rebar_rows: rows: expected an array of numbers, got string at [2]", g.rebar_rows, {rows = {0.1, "a"}})
+expect_err("scc.geometry.rebar_rows: to: expected > from", g.rebar_rows, {from = 1, to = 0})
+expect_err("scc.geometry.formwork: cavity: expected a solid or an array of solids, got number at [1]", g.formwork, {cavity = {1}})
+expect_err("scc.geometry.formwork: cavity: expected a solid or an array of at least one solid, got none", g.formwork, {})
+expect_err("scc.Solid expected", b.contains, 1, 2, 3)
+-- a typo in a script shows the script position
+local msg = err(g.box, {min = {0}, max = {1}})
+print("with position: " .. msg)
+assert(msg:find("test_geometry.lua") or msg:find("scc.geometry.box"))
+collectgarbage()
+print("all Lua geometry checks passed")
+local ok, msg = pcall(function() return g.box{min = {0}, max = {1}} end)
+print(msg)
+assert(msg:find("^[^:]*test_geometry[%w_]*.lua:%d+: scc.geometry.box"))
+local ok2, msg2 = pcall(function() return g.mesh{file = "/nonexistent.off"} end)
+print(msg2)
+assert(msg2:find("^[^:]*test_geometry[%w_]*.lua:%d+: scc.geometry.mesh"))
