@@ -3,13 +3,17 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "scc/core/error.hpp"
 
 namespace scc::mps {
 
 void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_t> query,
-                          std::span<const std::uint8_t> target, double radius, const Domain& domain) {
+                          std::span<const std::uint8_t> target, double radius, const Domain& domain,
+                          std::span<const std::uint8_t> second) {
   const std::size_t n = pos.size();
   offsets_.assign(n + 1, 0);
   indices_.clear();
@@ -23,6 +27,10 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
       lo = lo.cwiseMin(pos[i]);
       hi = hi.cwiseMax(pos[i]);
     }
+  // Cells of half the radius and a 5 x 5 x 5 stencil test about 40% fewer candidates than cells
+  // of the radius and 3 x 3 x 3.
+  constexpr int reach = 2;
+  const double cell_size = radius / reach;
   int dims[3];
   double cell[3];
   for (int k = 0; k < 3; ++k) {
@@ -30,11 +38,11 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
       lo[k] = domain.lo[k];
       hi[k] = domain.hi[k];
       const double len = hi[k] - lo[k];
-      dims[k] = std::max(1, static_cast<int>(std::floor(len / radius)));
+      dims[k] = std::max(1, static_cast<int>(std::floor(len / cell_size)));
       cell[k] = len / dims[k];
     } else {
-      dims[k] = std::max(1, static_cast<int>(std::floor((hi[k] - lo[k]) / radius)) + 1);
-      cell[k] = radius;
+      dims[k] = std::max(1, static_cast<int>(std::floor((hi[k] - lo[k]) / cell_size)) + 1);
+      cell[k] = cell_size;
     }
   }
   const long ncell = long(dims[0]) * dims[1] * dims[2];
@@ -70,21 +78,21 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
     for (int k = 0; k < 3; ++k) c0[k] = static_cast<int>(std::floor((p[k] - lo[k]) / cell[k]));
     int range[3][2];
     for (int k = 0; k < 3; ++k) {
-      range[k][0] = c0[k] - 1;
-      range[k][1] = c0[k] + 1;
-      if (domain.periodic[k] && dims[k] < 3) { range[k][0] = 0; range[k][1] = dims[k] - 1; }
+      range[k][0] = c0[k] - reach;
+      range[k][1] = c0[k] + reach;
+      if (domain.periodic[k] && dims[k] < 2 * reach + 1) { range[k][0] = 0; range[k][1] = dims[k] - 1; }
     }
     for (int cz = range[2][0]; cz <= range[2][1]; ++cz) {
       int z = cz;
-      if (domain.periodic[2] && dims[2] >= 3) z = (z % dims[2] + dims[2]) % dims[2];
+      if (domain.periodic[2] && dims[2] >= 2 * reach + 1) z = (z % dims[2] + dims[2]) % dims[2];
       else if (z < 0 || z >= dims[2]) continue;
       for (int cy = range[1][0]; cy <= range[1][1]; ++cy) {
         int y = cy;
-        if (domain.periodic[1] && dims[1] >= 3) y = (y % dims[1] + dims[1]) % dims[1];
+        if (domain.periodic[1] && dims[1] >= 2 * reach + 1) y = (y % dims[1] + dims[1]) % dims[1];
         else if (y < 0 || y >= dims[1]) continue;
         for (int cx = range[0][0]; cx <= range[0][1]; ++cx) {
           int x = cx;
-          if (domain.periodic[0] && dims[0] >= 3) x = (x % dims[0] + dims[0]) % dims[0];
+          if (domain.periodic[0] && dims[0] >= 2 * reach + 1) x = (x % dims[0] + dims[0]) % dims[0];
           else if (x < 0 || x >= dims[0]) continue;
           const long c = (long(z) * dims[1] + y) * dims[0] + x;
           for (std::int32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
@@ -97,23 +105,55 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
     }
   };
 
-  std::vector<std::int64_t> count(n, 0);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t i = 0; i < n; ++i)
-    if (query[i]) {
-      std::int64_t c = 0;
-      visit(i, [&](std::int32_t) { ++c; });
-      count[i] = c;
+  // Each thread takes a contiguous block of particles and appends their lists to its own buffer;
+  // the lists are then copied into the CSR arrays in particle order. A second pass, if asked,
+  // gives lists to the `second` particles that turned up in a first-pass list.
+  int nthreads = 1;
+#ifdef _OPENMP
+  nthreads = omp_get_max_threads();
+#endif
+  const std::size_t chunk = (n + nthreads - 1) / nthreads;
+  std::vector<std::vector<std::int32_t>> buf(nthreads);
+  std::vector<std::int64_t> count(n, 0), start(n, 0);
+  auto pass = [&](const std::uint8_t* mask) {
+#pragma omp parallel num_threads(nthreads)
+    {
+      int t = 0;
+#ifdef _OPENMP
+      t = omp_get_thread_num();
+#endif
+      auto& b = buf[t];
+      const std::size_t i_end = std::min(n, (t + 1) * chunk);
+      for (std::size_t i = std::min(n, t * chunk); i < i_end; ++i)
+        if (mask[i]) {
+          const std::size_t first = b.size();
+          visit(i, [&](std::int32_t j) { b.push_back(j); });
+          // Sorted lists: CSR matrices need sorted columns; sums do not depend on the cell layout.
+          std::sort(b.begin() + first, b.end());
+          start[i] = static_cast<std::int64_t>(first);
+          count[i] = static_cast<std::int64_t>(b.size() - first);
+        }
     }
+  };
+  for (auto& b : buf) b.clear();
+  pass(query.data());
+  if (!second.empty()) {
+    std::vector<std::uint8_t> more(n, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      if (query[i])
+        for (std::int64_t k = 0; k < count[i]; ++k) {
+          const auto j = buf[i / chunk][start[i] + k];
+          if (second[j] && !query[j]) more[j] = 1;
+        }
+    pass(more.data());
+  }
   for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] = offsets_[i] + count[i];
   indices_.resize(offsets_[n]);
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i)
-    if (query[i]) {
-      std::int64_t at = offsets_[i];
-      visit(i, [&](std::int32_t j) { indices_[at++] = j; });
-      // Sorted neighbour order makes sums independent of the cell layout (bit-identical reruns).
-      std::sort(indices_.begin() + offsets_[i], indices_.begin() + offsets_[i + 1]);
+    if (count[i]) {
+      const auto& b = buf[i / chunk];
+      std::copy(b.begin() + start[i], b.begin() + start[i] + count[i], indices_.begin() + offsets_[i]);
     }
 }
 

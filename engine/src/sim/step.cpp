@@ -470,14 +470,17 @@ StepReport Scene::step() {
   s.update_walls(s.time + dt, dt);
 
   const long n = static_cast<long>(s.p.size());
-  std::vector<std::uint8_t> query(n), target(n);
+  // Fluid particles get neighbour lists; wall particles only when fluid is within reach of them
+  // (walls far from the concrete take no part in the step).
+  std::vector<std::uint8_t> query(n), target(n), walls_near(n);
   for (long i = 0; i < n; ++i) {
     target[i] = s.active[i];
-    query[i] = s.active[i] && s.p.kind[i] != ParticleKind::dummy;
+    query[i] = s.active[i] && s.p.kind[i] == ParticleKind::fluid;
+    walls_near[i] = s.active[i] && s.p.kind[i] == ParticleKind::wall;
   }
-  const double skin = s.def.courant * s.def.spacing;
+  const double skin = 0;  // pairs that come within re during the step are left out (< 0.2 l0 motion)
   const double radius = std::max(s.def.re_laplacian, s.def.re_density) * s.def.spacing + skin;
-  s.nbr.build(s.p.position, query, target, radius, s.domain);
+  s.nbr.build(s.p.position, query, target, radius, s.domain, walls_near);
   double t1 = omp_get_wtime();
   rep.t_neighbours = t1 - t0;
 

@@ -16,9 +16,11 @@ namespace scc::mps {
 
 class NeighbourList {
  public:
-  // query[i] / target[i]: whether particle i asks for / can be a neighbour.
+  // query[i] / target[i]: whether particle i asks for / can be a neighbour. Particles with
+  // second[i] get a list too, but only if they are in a query particle's list (walls near fluid).
   void build(std::span<const Vec3> pos, std::span<const std::uint8_t> query,
-             std::span<const std::uint8_t> target, double radius, const Domain& domain);
+             std::span<const std::uint8_t> target, double radius, const Domain& domain,
+             std::span<const std::uint8_t> second = {});
 
   std::span<const std::int32_t> of(std::size_t i) const {
     return {indices_.data() + offsets_[i], indices_.data() + offsets_[i + 1]};
