@@ -1,24 +1,8 @@
--- Default case (placeholder): a small 3D dam break in an open box. `sccflow` alone runs it.
---   sccflow scripts/cases/default.lua --set l0=0.02 --set t_end=1
-local scc = require "scc"
-local g = scc.geometry
-
-local l0 = scc.param("l0", 0.025)       -- m
-local t_end = scc.param("t_end", 0.5)    -- s
-
-local scene = scc.scene{ dim = 3, spacing = l0 }
-local tank = g.open_box{ min = { 0, 0, 0 }, max = { 0.6, 0.15, 0.3 } }
-scene:walls(tank, { name = "tank", slip = "no_slip" })
-local water = scene:material{ name = "water", density = 1000, model = "newtonian", viscosity = 1e-3 }
-local n = scene:fill(g.box{ min = { 0, 0, 0 }, max = { 0.2, 0.15, 0.2 } }, water, { formwork = tank })
-print(("default case: %d fluid particles, l0 = %g m"):format(n, l0))
-
-local result = scene:run{
-  t_end = t_end, output = scc.output_dir("default.h5"), every = 0.05,
-  probes = { every = 0.01, csv = scc.output_dir("default_probes.csv"), columns = {
-    front = function(s) return s:flow_front{ axis = "x", sign = 1 } end,
-    h_wall = function(s) return s:surface_height{ x = 0.01, y = 0.075 } end,
-  } },
-}
-print(("result: %d steps, t = %.3f s, front at x = %.3f m (%s)"):format(
-  result.steps, result.time, result.probes.front[#result.probes.front], result.stop_reason))
+-- The built-in default case (`sccflow` with no argument): the paper's L-box with rebars, SPMP,
+-- concrete No. 1 (simplified VGM, wall slip, rebar restraint; Table 4), at 25 mm particles so that
+-- it finishes in a few minutes on a small machine. Every --set of lbox_spmp.lua applies here too:
+--   sccflow scripts/cases/default.lua --set spacing=0.0125
+params = params or {}
+if params.spacing == nil then params.spacing = 0.025 end
+local here = debug.getinfo(1, "S").source:match("^@(.*[/\\])") or "./"
+return dofile(here .. "lbox_spmp.lua")

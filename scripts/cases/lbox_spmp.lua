@@ -9,7 +9,7 @@ local series = scc.param("series", 1)            -- 1: crushed stone, 2: LCA
 local spacing = scc.param("spacing", 0.02)        -- m (the paper: 0.01; 0.02 runs in minutes)
 local t_end = scc.param("t_end", 30)              -- s, upper bound; the run stops at rest
 local rest = scc.param("rest_energy", 2e-6)       -- J/kg, mean 0.5|u|^2 below which the flow has stopped
-local out = scc.param("output", scc.output_dir() .. "/lbox_spmp_" .. series .. ".h5")
+local out = scc.param("output", scc.output_dir("lbox_spmp_" .. series .. ".h5"))
 
 -- Table 4 (VGM, slip, restraint) and Table 2 (density) of the series.
 local row = series == 1 and "concrete_1" or "concrete_2"
@@ -35,7 +35,7 @@ print(string.format("L-box SPMP, concrete No. %d: %d particles of %.0f mm, %s", 
 local result = scene:run{
   t_end = t_end, stop = "rest", rest_energy = rest, rest_min_time = info.options.gate_time + 0.5,
   output = out, every = 0.25, case_name = "lbox_spmp_" .. series,
-  probes = { every = 0.1, csv = scc.output_dir() .. "/lbox_spmp_" .. series .. "_heights.csv",
+  probes = { every = 0.1, csv = scc.output_dir("lbox_spmp_" .. series .. "_heights.csv"),
              columns = {
                { "h_I", function(s) return lbox.heights(s, info)[1] end },
                { "h_II", function(s) return lbox.heights(s, info)[2] end },

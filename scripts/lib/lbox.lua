@@ -125,4 +125,15 @@ function M.zones(scene, info, material)
   return out
 end
 
+-- Eq. 19: R_e = sqrt(sum_i (H_s^i - H_t^i)^2 / 4) over I-IV, in the unit of the heights given.
+function M.height_deviation(simulated, reference)
+  local sum, n = 0, 0
+  for i = 1, 4 do
+    local d = simulated[i] - reference[i]
+    if d ~= d then d = reference[i] end  -- no concrete at a position: the whole reference height
+    sum, n = sum + d * d, n + 1
+  end
+  return math.sqrt(sum / n)
+end
+
 return M
