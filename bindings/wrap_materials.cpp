@@ -10,6 +10,7 @@
 
 #include "lua_util.hpp"
 #include "scc/core/error.hpp"
+#include "scc/rheology/estimation.hpp"
 #include "scc/rheology/rebar_restraint.hpp"
 #include "wrap_scene.hpp"
 
@@ -204,7 +205,62 @@ int l_restraint(lua_State* L) {
   return 1;
 }
 
+// Eqs. 12-15 with named arguments, e.g.
+//   scc.materials.intrinsic_viscosity{ suspension = 120, matrix = 40, phi = 0.34, phi_m = 0.6 }
+// The engine functions check the ranges (ConfigError); the message is raised after the catch.
+template <class F>
+int estimation(lua_State* L, const char* fname, std::initializer_list<const char*> keys, F&& f) {
+  check_def_table(L, 1, fname, keys);
+  double v[4] = {0, 0, 0, 0};
+  int k = 0;
+  for (const char* key : keys) v[k++] = need_number(L, 1, fname, key);
+  double out = 0;
+  char err[512] = "";
+  bool ok = true;
+  {
+    try {
+      out = f(v);
+    } catch (const std::exception& e) {
+      std::snprintf(err, sizeof err, "%s", e.what());
+      ok = false;
+    }
+  }
+  if (!ok) raise(L, fname, err);
+  lua_pushnumber(L, out);
+  return 1;
+}
+int l_suspension_viscosity(lua_State* L) {  // Eq. 12
+  return estimation(L, "scc.materials.suspension_viscosity", {"matrix", "phi", "phi_m", "mu_star"},
+                    [](const double* v) { return suspension_viscosity(v[0], v[1], v[2], v[3], "estimation"); });
+}
+int l_suspension_yield_stress(lua_State* L) {  // Eq. 13
+  return estimation(L, "scc.materials.suspension_yield_stress", {"matrix", "phi", "phi_m", "tau_star"},
+                    [](const double* v) { return suspension_yield_stress(v[0], v[1], v[2], v[3], "estimation"); });
+}
+int l_intrinsic_viscosity(lua_State* L) {  // Eq. 12 solved for mu_*
+  return estimation(L, "scc.materials.intrinsic_viscosity", {"suspension", "matrix", "phi", "phi_m"},
+                    [](const double* v) { return intrinsic_viscosity(v[0], v[1], v[2], v[3], "estimation"); });
+}
+int l_intrinsic_yield_stress(lua_State* L) {  // Eq. 13 solved for tau_*
+  return estimation(L, "scc.materials.intrinsic_yield_stress", {"suspension", "matrix", "phi", "phi_m"},
+                    [](const double* v) { return intrinsic_yield_stress(v[0], v[1], v[2], v[3], "estimation"); });
+}
+int l_ca_reference_yield_stress(lua_State* L) {  // Eq. 14
+  return estimation(L, "scc.materials.ca_reference_yield_stress", {"mortar", "phi_ca", "phi_m", "tau_star"},
+                    [](const double* v) { return ca_reference_yield_stress(v[0], v[1], v[2], v[3], "estimation"); });
+}
+int l_ca_plastic_viscosity(lua_State* L) {  // Eq. 15
+  return estimation(L, "scc.materials.ca_plastic_viscosity", {"mortar", "phi_ca", "phi_m", "mu_star"},
+                    [](const double* v) { return ca_plastic_viscosity(v[0], v[1], v[2], v[3], "estimation"); });
+}
+
 const luaL_Reg kMaterialFunctions[] = {
+    {"suspension_viscosity", l_suspension_viscosity},
+    {"suspension_yield_stress", l_suspension_yield_stress},
+    {"intrinsic_viscosity", l_intrinsic_viscosity},
+    {"intrinsic_yield_stress", l_intrinsic_yield_stress},
+    {"ca_reference_yield_stress", l_ca_reference_yield_stress},
+    {"ca_plastic_viscosity", l_ca_plastic_viscosity},
     {"table4", l_table4},
     {"table3", l_table3},
     {"mortar", l_mortar},
