@@ -240,7 +240,7 @@ int l_scene(lua_State* L) {
                    "collision_restitution", "density_weight", "compressibility", "pressure_solver",
                    "viscosity_solver", "preconditioner", "tolerance", "solver_tolerance",
                    "max_iterations", "solver_max_iterations", "periodic", "body_force", "max_speed",
-                   "threads"});
+                   "threads", "incremental_pressure"});
   SceneDef& d = scratch<SceneDef>(L);
   d.dim = static_cast<int>(get_integer(L, 1, fname, "dim", d.dim, Range::closed(2, 3)));
   d.spacing = get_number(L, 1, fname, "spacing", d.spacing, Range::positive());
@@ -268,6 +268,7 @@ int l_scene(lua_State* L) {
       static_cast<int>(get_integer(L, 1, fname, "max_iterations", d.solver_max_iterations));
   d.body_force = get_vec3(L, 1, fname, "body_force", d.body_force);
   d.max_speed = get_number(L, 1, fname, "max_speed", d.max_speed);
+  d.incremental_pressure = get_bool(L, 1, fname, "incremental_pressure", d.incremental_pressure);
   d.threads = static_cast<int>(get_integer(L, 1, fname, "threads", d.threads, Range::at_least(0)));
   if (run_settings().threads > 0) d.threads = run_settings().threads;
   Vec3 origin = get_vec3(L, 1, fname, "origin", Vec3::Zero());

@@ -14,7 +14,7 @@
 local M = {}
 
 M.csv_path = os.getenv("SCC_VALIDATION_CSV") or "results/validation.csv"
-M.columns = { "case", "resolution", "dt", "error", "wall_time_s", "date" }
+M.columns = { "case", "resolution", "dt", "error", "wall_time_s" }
 
 -- Seconds since the epoch with sub-second resolution (date +%s.%N), else os.time().
 local function now()
@@ -57,7 +57,6 @@ function M.record(row)
   for _, k in ipairs { "case", "resolution", "dt", "error", "wall_time_s" } do
     if row[k] == nil then error("validation.record: missing field '" .. k .. "'", 2) end
   end
-  row.date = row.date or os.date("!%Y-%m-%dT%H:%M:%SZ")
   ensure_dir(M.csv_path)
   local new = not file_exists(M.csv_path)
   local f = assert(io.open(M.csv_path, "a"))

@@ -101,8 +101,8 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step) {
       if (d.progress && now >= next_progress) {
         const double done = (s.time - t_start) / (d.t_end - t_start);
         const double left = done > 0 ? (now - wall0) * (1 - done) / done : NAN;
-        std::fprintf(stderr, "t = %.4f / %.4g s  step %ld  dt %.2e s  iter v/p %d/%d  wall %s  left %s%s\n",
-                     s.time, d.t_end, s.steps, st.dt, st.viscosity_iterations, st.pressure_iterations,
+        std::fprintf(stderr, "t = %.4f / %.4g s  step %ld  dt %.2e s  |u|max %.3g m/s  iter v/p %d/%d  wall %s  left %s%s\n",
+                     s.time, d.t_end, s.steps, st.dt, st.max_speed, st.viscosity_iterations, st.pressure_iterations,
                      hms(now - wall0).c_str(), hms(left).c_str(), d.stop == "rest" ? " (or at rest)" : "");
         next_progress = now + d.progress_every;
       }

@@ -46,6 +46,8 @@ struct Scene::Impl {
   std::vector<Vec3> u_star, r_star;
   std::vector<std::int32_t> unknown;  // particle -> unknown index, -1 if none
   std::vector<std::int32_t> slip_wall;  // fluid particle -> nearest murata wall particle, -1 if none
+  std::vector<Vec3> grad_old;           // incremental scheme: grad p^n at r^n (empty: plain scheme)
+  std::vector<double> p_old;            // incremental scheme: p^n
 
   void check_not_initialized(const char* what) const;
   // No-slip walls (Morris et al. 1997): boundary particle j, at depth d_j behind the wall surface,
@@ -66,6 +68,8 @@ struct Scene::Impl {
   void free_surface();
   void solve_pressure(double dt, StepReport& rep);
   void correct(double dt);
+  Vec3 pressure_gradient(std::size_t i, const std::vector<Vec3>& pos,
+                         const std::vector<double>& pr) const;  // p_hat_min form
   void check_state() const;
 };
 

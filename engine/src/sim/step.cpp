@@ -70,6 +70,11 @@ double Scene::Impl::choose_dt() const {
   for (const auto& w : walls) umax = std::max(umax, w.velocity.norm());
   double dt = def.dt_max;
   if (umax > 0) dt = std::min(dt, def.courant * def.spacing / umax);
+  // At rest (the first step) the velocity limit says nothing and dt_max alone would rule: bound dt
+  // also by the acceleration, dt <= courant sqrt(l0 / |a|): a particle starting from rest moves at
+  // most courant^2 l0 in one step (docs/stability.md). No effect while dt_max is below it (defaults).
+  const double acc = (def.gravity + def.body_force).norm();
+  if (acc > 0) dt = std::min(dt, def.courant * std::sqrt(def.spacing / acc));
   if (dt < def.dt_min) {
     char buf[200];
     std::snprintf(buf, sizeof buf, "time step %.3g s fell below dt_min = %.3g s at t = %.6g s (max speed %.3g m/s)",
@@ -189,6 +194,17 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
     }
   }
 
+  // Incremental pressure correction: the predictor carries the last pressure gradient, so that a
+  // resting, very viscous fluid is held by its pressure and not by viscous stresses at the walls
+  // (the splitting error of the plain scheme grows with dt eta / (rho L^2), docs/method.md).
+  grad_old.clear();
+  if (def.incremental_pressure && steps > 0) {
+    grad_old.assign(n, Vec3::Zero());
+#pragma omp parallel for schedule(static)
+    for (long r = 0; r < m; ++r) grad_old[rows[r]] = pressure_gradient(rows[r], p.position, p.pressure);
+    p_old = p.pressure;
+  }
+
   std::vector<int> outer(m + 1, 0);
 #pragma omp parallel for schedule(static)
   for (long r = 0; r < m; ++r) {
@@ -208,6 +224,7 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
     const double eta_i = p.viscosity[i];
     double diag = p.density[i] / dt;
     Vec3 rhs = p.density[i] * (p.velocity[i] / dt + accel);
+    if (!grad_old.empty()) rhs -= grad_old[i];
     int at = outer[r];
     int diag_at = -1;
     for (auto j : nbr.of(i)) {
@@ -374,11 +391,13 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
   Eigen::MatrixXd B(m, 1), X(m, 1);
   bool dirichlet = false;
   const double alpha = def.compressibility / (dt * dt);
+  const bool incremental = !grad_old.empty();
 #pragma omp parallel for schedule(static) reduction(|| : dirichlet)
   for (long r = 0; r < m; ++r) {
     const auto i = rows[r];
     double diag = alpha;
     double div = 0;
+    double lap_old = 0;  // L p^n, for the incremental form
     int at = outer[r];
     int diag_at = -1;
     for (auto j : nbr.of(i)) {
@@ -392,6 +411,7 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
       if (w == 0) continue;
       const double a = c * w * 2.0 / (p.density[i] + p.density[j]);
       diag += a;
+      lap_old += a * (p.pressure[j] - p.pressure[i]);
       if (unknown[j] >= 0) {
         if (diag_at < 0 && j > i) diag_at = at++;
         inner[at] = unknown[j];
@@ -406,7 +426,7 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
     val[diag_at] = diag;
     div *= gd;
     const double src = (1.0 - gamma) * div / dt - gamma * (p.number_density[i] - n0) / (n0 * dt * dt);
-    B(r, 0) = -src;
+    B(r, 0) = incremental ? -src - lap_old + alpha * p.pressure[i] : -src;
     X(r, 0) = p.pressure[i];
   }
   solver::SparseMatrix A;
@@ -425,19 +445,25 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
 
 // u = u* - (dt / rho_i) grad p, with the minimum neighbour pressure p_hat_i in the gradient
 // (repulsive pairs only, which keeps particles from clustering); r = r* + dt (u - u*).
-void Scene::Impl::correct(double dt) {
+Vec3 Scene::Impl::pressure_gradient(std::size_t i, const std::vector<Vec3>& pos, const std::vector<double>& pr) const {
   const double re = def.re_density * def.spacing;
+  auto take = [&](std::int32_t j) { return p.kind[j] != ParticleKind::dummy && active[j]; };
+  double pmin = pr[i];
+  for (auto j : nbr.of(i))
+    if (take(j) && weight(domain.delta(pos[i], pos[j]).norm(), re) > 0) pmin = std::min(pmin, pr[j]);
+  return mps::gradient(i, pos, pr, pmin, nbr.of(i), re, lc.n0_density, def.dim, domain, take);
+}
+
+void Scene::Impl::correct(double dt) {
   const long n = static_cast<long>(p.size());
+  const bool incremental = !grad_old.empty();
 #pragma omp parallel for schedule(static)
   for (long i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
-    double pmin = p.pressure[i];
-    for (auto j : nbr.of(i))
-      if (p.kind[j] != ParticleKind::dummy && active[j] &&
-          weight(domain.delta(r_star[i], r_star[j]).norm(), re) > 0)
-        pmin = std::min(pmin, p.pressure[j]);
-    const Vec3 g = mps::gradient(i, r_star, p.pressure, pmin, nbr.of(i), re, lc.n0_density, def.dim, domain,
-                                 [&](std::int32_t j) { return p.kind[j] != ParticleKind::dummy && active[j]; });
+    Vec3 g = pressure_gradient(i, r_star, p.pressure);
+    // Incremental form: the predictor already applied the old pressure gradient; replace it (both
+    // taken at r*, so a resting fluid sees no difference between them).
+    if (incremental) g -= pressure_gradient(i, r_star, p_old);
     Vec3 u = u_star[i] - (dt / p.density[i]) * g;
     if (def.dim == 2) u.z() = 0;
     p.velocity[i] = u;
@@ -467,7 +493,7 @@ StepReport Scene::step() {
   StepReport rep;
   double t0 = omp_get_wtime();
   const double dt = s.choose_dt();
-  s.update_walls(s.time + dt, dt);
+  if (s.any_motion) s.update_walls(s.time + dt, dt);  // fixed walls: no moving-wall stage
 
   const long n = static_cast<long>(s.p.size());
   // Fluid particles get neighbour lists; wall particles only when fluid is within reach of them

@@ -24,13 +24,14 @@ struct SceneDef {
   double re_laplacian = 3.1;    // radius for the Laplacian (viscosity, PPE), in l0, [1.5, 4.5]
   double surface_beta = 0.97;   // free surface if n* < beta n0 ...            (0, 1)
   double surface_count = 0.85;  // ... and neighbour count < this share of N0   (0, 1]
-  double courant = 0.2;         // dt <= courant * l0 / |u|max, (0, 1]
+  double courant = 0.2;         // dt <= courant * l0 / |u|max and <= courant sqrt(l0 / |g + f|), (0, 1]
   double dt_max = 1e-3;         // s, > 0
   double dt_min = 1e-7;         // s, a step below this stops the run with NumericalError
   double collision_distance = 0.5;     // in l0, pairs closer than this are pushed apart, [0, 1)
   double collision_restitution = 0.2;  // [0, 1]
   double density_weight = 0.01;        // gamma: share of the density-deviation source in the PPE, [0, 1]
   double compressibility = 0;          // alpha, Pa^-1, weak compressibility of the PPE, >= 0
+  bool incremental_pressure = false;   // predictor carries grad p^n, PPE solves for p^{n+1}: experimental, see docs/stability.md
   std::string pressure_solver = "cg";  // "cg" | "cholmod"
   std::string viscosity_solver = "cg"; // "cg" | "cholmod"
   std::string preconditioner = "jacobi"; // for cg: "jacobi" | "ichol"
