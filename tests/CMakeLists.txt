@@ -20,8 +20,14 @@ set(SCC_LUA_ENV
 file(GLOB SCC_LUA_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lua/test_*.lua)
 foreach(script ${SCC_LUA_TESTS})
   get_filename_component(name ${script} NAME_WE)
-  add_test(NAME lua.${name} COMMAND ${LUA_INTERPRETER} ${script}
-           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  if(SCC_SANITIZE)
+    # A stock lua5.4 cannot load a sanitized module (the ASan runtime must come first): run the
+    # script through sccflow, which links the runtime and the module's code.
+    add_test(NAME lua.${name} COMMAND sccflow ${script} --quiet WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  else()
+    add_test(NAME lua.${name} COMMAND ${LUA_INTERPRETER} ${script}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  endif()
   set_tests_properties(lua.${name} PROPERTIES LABELS lua ENVIRONMENT "${SCC_LUA_ENV}")
 endforeach()
 

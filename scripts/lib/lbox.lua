@@ -2,7 +2,7 @@
 --
 -- What the paper's missing Fig. 9 would have given is chosen here, each as a named parameter that a
 -- case may override (docs/lbox.md gives the reasons):
---   h_room        0.15 m   height of the horizontal room (the standard L-box channel); open top
+--   h_room        0.2 m    height of the horizontal room and of the gate opening; open top
 --   rows_x        0.4, 0.6, 0.8 m  the three rebar rows, 200 mm apart, the last 200 mm before the end
 --   bars          vertical round bars, 10 mm, floor to h_room, 3 per row, 42.5 mm clear
 --                 (4 x 42.5 + 3 x 10 = 200 mm: gaps wall-bar-bar-bar-wall are all 42.5 mm)
@@ -18,7 +18,7 @@ local M = {}
 M.defaults = {
   dim = 3,
   spacing = 0.010,          -- m, the paper's 10 mm particles
-  h_room = 0.15,            -- m
+  h_room = 0.2,             -- m (see docs/lbox.md: 0.15 overflowed)
   horizontal_top = false,
   rows_x = {0.4, 0.6, 0.8}, -- m
   bar_diameter = 0.010,     -- m

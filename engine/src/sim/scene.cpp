@@ -231,6 +231,17 @@ void Scene::initialize() {
       p.branch[i] = static_cast<std::int8_t>(r.branch);
     }
 
+  // Bounds of the boundary particles at the start: fluid found outside them (less on the up axis,
+  // where tops may be open) has left the formwork.
+  s.has_bounds = false;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] != ParticleKind::fluid) {
+      if (!s.has_bounds) s.bounds = Aabb{p.position[i], p.position[i]};
+      s.bounds.lo = s.bounds.lo.cwiseMin(p.position[i]);
+      s.bounds.hi = s.bounds.hi.cwiseMax(p.position[i]);
+      s.has_bounds = true;
+    }
+
   s.active.assign(p.size(), 1);
   s.update_walls(0.0, 0.0);
 

@@ -37,6 +37,8 @@ struct Scene::Impl {
   double dt_last = 0;
   bool initialized = false;
   double wall_density = 1000;         // density assigned to boundary particles in the PPE
+  bool has_bounds = false;            // fluid must stay within the boundary particles' bounds
+  Aabb bounds;                        // (no upper bound on the "up" axis: open tops)
   // What the scene's laws need (a scene runs only what it needs).
   bool need_rheology = false, need_normal_stress = false, need_strain = false, any_murata = false,
        any_motion = false;
@@ -46,8 +48,7 @@ struct Scene::Impl {
   std::vector<Vec3> u_star, r_star;
   std::vector<std::int32_t> unknown;  // particle -> unknown index, -1 if none
   std::vector<std::int32_t> slip_wall;  // fluid particle -> nearest murata wall particle, -1 if none
-  std::vector<Vec3> grad_old;           // incremental scheme: grad p^n at r^n (empty: plain scheme)
-  std::vector<double> p_old;            // incremental scheme: p^n
+  std::vector<Vec3> grad_old;           // pressure predictor: grad p^n at r^n (empty: plain scheme)
 
   void check_not_initialized(const char* what) const;
   // No-slip walls (Morris et al. 1997): boundary particle j, at depth d_j behind the wall surface,
@@ -68,8 +69,9 @@ struct Scene::Impl {
   void free_surface();
   void solve_pressure(double dt, StepReport& rep);
   void correct(double dt);
-  Vec3 pressure_gradient(std::size_t i, const std::vector<Vec3>& pos,
-                         const std::vector<double>& pr) const;  // p_hat_min form
+  // p_hat = min of the neighbourhood pressure (repulsive) or p_i (plain MPS gradient)
+  Vec3 pressure_gradient(std::size_t i, const std::vector<Vec3>& pos, const std::vector<double>& pr,
+                         bool repulsive = true) const;
   void check_state() const;
 };
 

@@ -194,15 +194,26 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
     }
   }
 
-  // Incremental pressure correction: the predictor carries the last pressure gradient, so that a
-  // resting, very viscous fluid is held by its pressure and not by viscous stresses at the walls
-  // (the splitting error of the plain scheme grows with dt eta / (rho L^2), docs/method.md).
+  // Pressure predictor: u* carries -(dt/rho) grad p^n, so that a resting, very viscous fluid is
+  // held by its pressure and not by viscous stresses at the walls (the splitting error of the plain
+  // scheme grows with dt eta / (rho L^2), docs/method.md). The PPE stays memoryless (it sees the
+  // velocity without this gradient), so p^n is fed back only through the viscous solve; to keep
+  // that loop from amplifying local pressure noise (seen at the L-box gate corner) the predictor
+  // takes the compressive part max(p, 0), the repulsive p_hat_min gradient, and at most
+  // 2 rho |g + f| of it (hydrostatic support needs rho |g + f|).
   grad_old.clear();
-  if (def.incremental_pressure && steps > 0) {
+  if (def.incremental_pressure) {
     grad_old.assign(n, Vec3::Zero());
+    std::vector<double> p_pos(n);
+    for (std::size_t i = 0; i < n; ++i) p_pos[i] = std::max(p.pressure[i], 0.0);
 #pragma omp parallel for schedule(static)
-    for (long r = 0; r < m; ++r) grad_old[rows[r]] = pressure_gradient(rows[r], p.position, p.pressure);
-    p_old = p.pressure;
+    for (long r = 0; r < m; ++r) {
+      const auto i = rows[r];
+      Vec3 g = pressure_gradient(i, p.position, p_pos);
+      const double cap = 2.0 * p.density[i] * accel.norm();
+      if (g.norm() > cap) g *= cap > 0 ? cap / g.norm() : 0.0;  // no body force: no predictor
+      grad_old[i] = g;
+    }
   }
 
   std::vector<int> outer(m + 1, 0);
@@ -257,7 +268,11 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
       const double k = (wd.slip_viscosity + wd.slip_yield / std::max(v_t, v_c)) / l0;
       diag += k;
       const Vec3 uw = p.velocity[j];
-      rhs += k * (uw - uw.dot(nrm) * nrm + p.velocity[i].dot(nrm) * nrm);
+      // The normal component is left free: its share of k carries the velocity the particle gets
+      // without the friction (explicit: old velocity, body force and the predictor's pressure).
+      Vec3 u_free = p.velocity[i] + dt * accel;
+      if (!grad_old.empty()) u_free -= (dt / p.density[i]) * grad_old[i];
+      rhs += k * (uw - uw.dot(nrm) * nrm + u_free.dot(nrm) * nrm);
     }
     inner[diag_at] = static_cast<int>(r);
     val[diag_at] = diag;
@@ -375,7 +390,14 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
     for (std::size_t i = 0; i < n; ++i) p.pressure[i] = 0;
     return;
   }
-  auto vel = [&](std::int32_t j) -> const Vec3& { return p.kind[j] == ParticleKind::fluid ? u_star[j] : p.velocity[j]; };
+  // With the pressure predictor the divergence is taken of u* + (dt/rho) grad p^n, the velocity
+  // without any pressure: the PPE stays memoryless (solves for the whole p^{n+1}).
+  const bool predictor = !grad_old.empty();
+  auto vel = [&](std::int32_t j) -> Vec3 {
+    if (p.kind[j] != ParticleKind::fluid) return p.velocity[j];
+    if (predictor) return u_star[j] + (dt / p.density[j]) * grad_old[j];
+    return u_star[j];
+  };
   std::vector<int> outer(m + 1, 0);
 #pragma omp parallel for schedule(static)
   for (long r = 0; r < m; ++r) {
@@ -391,13 +413,11 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
   Eigen::MatrixXd B(m, 1), X(m, 1);
   bool dirichlet = false;
   const double alpha = def.compressibility / (dt * dt);
-  const bool incremental = !grad_old.empty();
 #pragma omp parallel for schedule(static) reduction(|| : dirichlet)
   for (long r = 0; r < m; ++r) {
     const auto i = rows[r];
     double diag = alpha;
     double div = 0;
-    double lap_old = 0;  // L p^n, for the incremental form
     int at = outer[r];
     int diag_at = -1;
     for (auto j : nbr.of(i)) {
@@ -411,7 +431,6 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
       if (w == 0) continue;
       const double a = c * w * 2.0 / (p.density[i] + p.density[j]);
       diag += a;
-      lap_old += a * (p.pressure[j] - p.pressure[i]);
       if (unknown[j] >= 0) {
         if (diag_at < 0 && j > i) diag_at = at++;
         inner[at] = unknown[j];
@@ -426,7 +445,7 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
     val[diag_at] = diag;
     div *= gd;
     const double src = (1.0 - gamma) * div / dt - gamma * (p.number_density[i] - n0) / (n0 * dt * dt);
-    B(r, 0) = incremental ? -src - lap_old + alpha * p.pressure[i] : -src;
+    B(r, 0) = -src;
     X(r, 0) = p.pressure[i];
   }
   solver::SparseMatrix A;
@@ -445,12 +464,14 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
 
 // u = u* - (dt / rho_i) grad p, with the minimum neighbour pressure p_hat_i in the gradient
 // (repulsive pairs only, which keeps particles from clustering); r = r* + dt (u - u*).
-Vec3 Scene::Impl::pressure_gradient(std::size_t i, const std::vector<Vec3>& pos, const std::vector<double>& pr) const {
+Vec3 Scene::Impl::pressure_gradient(std::size_t i, const std::vector<Vec3>& pos, const std::vector<double>& pr,
+                                     bool repulsive) const {
   const double re = def.re_density * def.spacing;
   auto take = [&](std::int32_t j) { return p.kind[j] != ParticleKind::dummy && active[j]; };
   double pmin = pr[i];
-  for (auto j : nbr.of(i))
-    if (take(j) && weight(domain.delta(pos[i], pos[j]).norm(), re) > 0) pmin = std::min(pmin, pr[j]);
+  if (repulsive)
+    for (auto j : nbr.of(i))
+      if (take(j) && weight(domain.delta(pos[i], pos[j]).norm(), re) > 0) pmin = std::min(pmin, pr[j]);
   return mps::gradient(i, pos, pr, pmin, nbr.of(i), re, lc.n0_density, def.dim, domain, take);
 }
 
@@ -461,9 +482,8 @@ void Scene::Impl::correct(double dt) {
   for (long i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
     Vec3 g = pressure_gradient(i, r_star, p.pressure);
-    // Incremental form: the predictor already applied the old pressure gradient; replace it (both
-    // taken at r*, so a resting fluid sees no difference between them).
-    if (incremental) g -= pressure_gradient(i, r_star, p_old);
+    // Pressure predictor: u* already holds -(dt/rho) grad p^n; replace it by the new gradient.
+    if (incremental) g -= grad_old[i];
     Vec3 u = u_star[i] - (dt / p.density[i]) * g;
     if (def.dim == 2) u.z() = 0;
     p.velocity[i] = u;
@@ -473,8 +493,26 @@ void Scene::Impl::correct(double dt) {
 }
 
 void Scene::Impl::check_state() const {
+  const int up = def.dim - 1;
+  const double tol = 2 * def.spacing;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
+    if (has_bounds) {
+      const Vec3& x = p.position[i];
+      for (int k = 0; k < def.dim; ++k) {
+        if (def.periodic[k]) continue;
+        const bool below = x[k] < bounds.lo[k] - tol, above = k != up && x[k] > bounds.hi[k] + tol;
+        if (below || above) {
+          char buf[200];
+          std::snprintf(buf, sizeof buf, "step %ld (t = %.6g s): fluid particle %zu of material '%s' at ", steps, time,
+                        i, materials[p.material[i]].name.c_str());
+          throw NumericalError(std::string(buf) + vec_str(x) + " has left the formwork (beyond the boundary particles on " +
+                               "xyz"[k] + (below ? " below " : " above ") +
+                               std::to_string(below ? bounds.lo[k] : bounds.hi[k]) +
+                               " m): it leaked through a wall or over its top; refine the spacing, raise the walls or lower courant");
+        }
+      }
+    }
     const double s = p.velocity[i].norm();
     if (!std::isfinite(s) || !p.position[i].allFinite() || s > def.max_speed) {
       char buf[160];
@@ -510,6 +548,20 @@ StepReport Scene::step() {
   double t1 = omp_get_wtime();
   rep.t_neighbours = t1 - t0;
 
+  // Pressure predictor: the first step starts from the pressure of a fluid at rest in free fall
+  // (PPE with u* = dt (g + f), no viscosity, at the present positions), close to hydrostatic, so
+  // a resting viscous fluid need not creep to build it up (nor the laws start from sigma_n = 0).
+  if (s.def.incremental_pressure && s.steps == 0) {
+    const Vec3 a = s.def.gravity + s.def.body_force;
+    for (long i = 0; i < n; ++i) {
+      s.r_star[i] = s.p.position[i];
+      s.u_star[i] = s.p.kind[i] == ParticleKind::fluid ? Vec3(s.p.velocity[i] + dt * a) : s.p.velocity[i];
+    }
+    s.grad_old.clear();
+    s.free_surface();
+    StepReport r0;
+    s.solve_pressure(dt, r0);
+  }
   if (s.need_rheology) s.compute_rheology(dt);
   double t2 = omp_get_wtime();
   rep.t_rheology = t2 - t1;

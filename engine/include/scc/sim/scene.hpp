@@ -31,7 +31,7 @@ struct SceneDef {
   double collision_restitution = 0.2;  // [0, 1]
   double density_weight = 0.01;        // gamma: share of the density-deviation source in the PPE, [0, 1]
   double compressibility = 0;          // alpha, Pa^-1, weak compressibility of the PPE, >= 0
-  bool incremental_pressure = false;   // predictor carries grad p^n, PPE solves for p^{n+1}: experimental, see docs/stability.md
+  bool incremental_pressure = true;    // pressure predictor: u* carries -grad p^n, memoryless PPE on u* + (dt/rho) grad p^n (docs/method.md); false: plain projection
   std::string pressure_solver = "cg";  // "cg" | "cholmod"
   std::string viscosity_solver = "cg"; // "cg" | "cholmod"
   std::string preconditioner = "jacobi"; // for cg: "jacobi" | "ichol"
