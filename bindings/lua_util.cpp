@@ -3,14 +3,10 @@
 #include <cstdio>
 #include <cstring>
 
+#include "scc/core/error.hpp"
+
 namespace scc::lua {
 namespace {
-
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 // Fixed-size text (trivially destructible, so a long jump over it is harmless).
 struct Text {
@@ -25,7 +21,7 @@ Text text(const std::string& v) {
 // Describes the value at idx for a "got ..." part: numbers and strings by value, others by type.
 std::string describe_value(lua_State* L, int idx) {
   int t = lua_type(L, idx);
-  if (t == LUA_TNUMBER) return num(lua_tonumber(L, idx));
+  if (t == LUA_TNUMBER) return format_number(lua_tonumber(L, idx));
   if (t == LUA_TSTRING) {
     const char* s = lua_tostring(L, idx);
     char buf[80];
@@ -56,9 +52,9 @@ bool Range::contains(double v) const {
 std::string Range::describe() const {
   bool has_lo = lo != -HUGE_VAL, has_hi = hi != HUGE_VAL;
   if (has_lo && has_hi)
-    return std::string("in ") + (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]");
-  if (has_lo) return (lo_open ? "> " : ">= ") + num(lo);
-  if (has_hi) return (hi_open ? "< " : "<= ") + num(hi);
+    return std::string("in ") + (lo_open ? "(" : "[") + format_number(lo) + ", " + format_number(hi) + (hi_open ? ")" : "]");
+  if (has_lo) return (lo_open ? "> " : ">= ") + format_number(lo);
+  if (has_hi) return (hi_open ? "< " : "<= ") + format_number(hi);
   return "a finite number";
 }
 
@@ -126,7 +122,7 @@ double read_number(lua_State* L, const char* fname, const char* key, Range range
   if (lua_type(L, -1) != LUA_TNUMBER) type_error(L, fname, key, "a number", -1);
   double v = lua_tonumber(L, -1);
   if (!std::isfinite(v) || !range.contains(v)) {
-    Text got = text(num(v)), want = text(std::isfinite(v) ? range.describe() : "a finite number");
+    Text got = text(format_number(v)), want = text(std::isfinite(v) ? range.describe() : "a finite number");
     field_error(L, fname, key, want.s, got.s);
   }
   lua_pop(L, 1);
@@ -137,7 +133,7 @@ long read_integer(lua_State* L, const char* fname, const char* key, Range range)
     if (lua_type(L, -1) == LUA_TNUMBER) {
       double d = lua_tonumber(L, -1);
       if (d != std::floor(d) || !std::isfinite(d)) {
-        Text got = text(num(d));
+        Text got = text(format_number(d));
         field_error(L, fname, key, "an integer", got.s);
       }
     } else {
@@ -146,7 +142,7 @@ long read_integer(lua_State* L, const char* fname, const char* key, Range range)
   }
   double v = lua_tonumber(L, -1);
   if (!range.contains(v)) {
-    Text got = text(num(v)), want = text(range.describe());
+    Text got = text(format_number(v)), want = text(range.describe());
     field_error(L, fname, key, want.s, got.s);
   }
   lua_pop(L, 1);
@@ -253,7 +249,7 @@ Vec3 to_vec3(lua_State* L, int idx, const char* fname, const char* key, int* cou
     }
     double x = lua_tonumber(L, -1);
     if (!std::isfinite(x)) {
-      Text got = text(num(x));
+      Text got = text(format_number(x));
       field_error(L, fname, key, "finite numbers", got.s);
     }
     v[i - 1] = x;

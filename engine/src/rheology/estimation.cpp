@@ -9,11 +9,6 @@ namespace scc::rheology {
 
 namespace {
 
-std::string format(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
 
 // 0 <= phi < phi_m <= 1 (phi > 0 too where the inverse divides by ln(1 - phi/phi_m)).
 void check_fractions(double phi, double phi_m, bool phi_positive, const std::string& where,
@@ -23,7 +18,7 @@ void check_fractions(double phi, double phi_m, bool phi_positive, const std::str
   const std::string field = where + "." + phi_name;
   if (phi_positive ? !(phi > 0) : !(phi >= 0))
     throw ConfigError(expected(field, phi_positive ? "> 0" : ">= 0", phi));
-  if (!(phi < phi_m)) throw ConfigError(expected(field, "< phi_m = " + format(phi_m), phi));
+  if (!(phi < phi_m)) throw ConfigError(expected(field, "< phi_m = " + format_number(phi_m), phi));
 }
 
 // (1 - phi/phi_m)^(-x phi_m): the common factor of Eqs. 12-15.
@@ -65,7 +60,7 @@ double intrinsic_viscosity(double suspension_viscosity, double matrix_viscosity,
   detail::require_positive(matrix_viscosity, where + ".matrix_viscosity");
   if (!(suspension_viscosity >= matrix_viscosity) || !std::isfinite(suspension_viscosity))
     throw ConfigError(expected(where + ".suspension_viscosity",
-                               ">= matrix_viscosity = " + format(matrix_viscosity),
+                               ">= matrix_viscosity = " + format_number(matrix_viscosity),
                                suspension_viscosity));
   check_fractions(phi, phi_m, true, where, "phi");
   return -std::log(suspension_viscosity / matrix_viscosity) / (phi_m * std::log1p(-phi / phi_m));
@@ -78,7 +73,7 @@ double intrinsic_yield_stress(double suspension_yield_stress, double matrix_yiel
   const double lowest = matrix_yield_stress * std::sqrt(1 - phi);  // tau_* = 0
   if (!(suspension_yield_stress >= lowest) || !std::isfinite(suspension_yield_stress))
     throw ConfigError(expected(where + ".suspension_yield_stress",
-                               ">= matrix_yield_stress sqrt(1 - phi) = " + format(lowest),
+                               ">= matrix_yield_stress sqrt(1 - phi) = " + format_number(lowest),
                                suspension_yield_stress));
   const double ratio = suspension_yield_stress / matrix_yield_stress;
   return -std::log(ratio * ratio / (1 - phi)) / (phi_m * std::log1p(-phi / phi_m));

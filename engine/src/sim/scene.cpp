@@ -45,12 +45,6 @@ void check_range(const std::string& key, double v, double lo, double hi, bool lo
 void check_positive(const std::string& key, double v) {
   if (!(std::isfinite(v) && v > 0)) throw ConfigError(expected(key, "> 0", v));
 }
-std::string vec_str(const Vec3& v) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "(%.4g, %.4g, %.4g)", v.x(), v.y(), v.z());
-  return buf;
-}
-
 }  // namespace
 
 Scene::Scene(const SceneDef& d) : impl_(std::make_unique<Impl>()) {
@@ -257,10 +251,10 @@ void Scene::initialize() {
   for (std::size_t i = 0; i < p.size(); ++i)
     if (query[i] && !close.of(i).empty()) {
       const auto j = close.of(i)[0];
-      throw ConfigError("fill: fluid particle at " + vec_str(p.position[i]) + " overlaps " +
+      throw ConfigError("fill: fluid particle at " + format_vec(p.position[i]) + " overlaps " +
                         (p.kind[j] == ParticleKind::fluid ? std::string("fluid particle")
                                                           : "wall '" + s.walls[p.wall[j]].def.name + "' particle") +
-                        " at " + vec_str(p.position[j]) + " (closer than 0.5 l0); " +
+                        " at " + format_vec(p.position[j]) + " (closer than 0.5 l0); " +
                         std::to_string(close.pairs()) + " overlapping pairs in all");
     }
   s.u_star.resize(p.size());

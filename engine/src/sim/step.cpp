@@ -19,12 +19,6 @@ namespace {
 using mps::weight;
 inline bool is_boundary(ParticleKind k) { return k != ParticleKind::fluid; }
 
-std::string vec_str(const Vec3& v) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "(%.4g, %.4g, %.4g)", v.x(), v.y(), v.z());
-  return buf;
-}
-
 // Copy a CSR assembled in plain arrays into an Eigen row-major matrix (inner indices sorted).
 void to_eigen(std::size_t n, const std::vector<int>& outer, const std::vector<int>& inner,
               const std::vector<double>& val, solver::SparseMatrix& A) {
@@ -506,7 +500,7 @@ void Scene::Impl::check_state() const {
           char buf[200];
           std::snprintf(buf, sizeof buf, "step %ld (t = %.6g s): fluid particle %zu of material '%s' at ", steps, time,
                         i, materials[p.material[i]].name.c_str());
-          throw NumericalError(std::string(buf) + vec_str(x) + " has left the formwork (beyond the boundary particles on " +
+          throw NumericalError(std::string(buf) + format_vec(x) + " has left the formwork (beyond the boundary particles on " +
                                "xyz"[k] + (below ? " below " : " above ") +
                                std::to_string(below ? bounds.lo[k] : bounds.hi[k]) +
                                " m): it leaked through a wall or over its top; refine the spacing, raise the walls or lower courant");
@@ -518,7 +512,7 @@ void Scene::Impl::check_state() const {
       char buf[160];
       std::snprintf(buf, sizeof buf, "step %ld (t = %.6g s): fluid particle %zu of material '%s' at ", steps, time,
                     i, materials[p.material[i]].name.c_str());
-      throw NumericalError(std::string(buf) + vec_str(p.position[i]) + " has velocity " + vec_str(p.velocity[i]) +
+      throw NumericalError(std::string(buf) + format_vec(p.position[i]) + " has velocity " + format_vec(p.velocity[i]) +
                            (std::isfinite(s) ? " above max_speed" : " (not finite)") +
                            "; the step is unstable: lower dt_max or courant, or check the material constants");
     }

@@ -10,12 +10,6 @@
 namespace scc::solver {
 namespace {
 
-std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
-
 double relative_residual(const SparseMatrix& A, const Eigen::VectorXd& x, const Eigen::VectorXd& b) {
   const double nb = b.norm();
   const double nr = (A * x - b).norm();
@@ -45,7 +39,7 @@ class Cg final : public LinearSolver {
       if (cg_.info() != Eigen::Success || !std::isfinite(res) || !x.allFinite())
         throw SolverError(what + " solve (cg): no convergence after " +
                               std::to_string(cg_.iterations()) + " iterations, relative residual " +
-                              fmt(res) + " (tolerance " + fmt(s_.tolerance) + ", " +
+                              format_number(res) + " (tolerance " + format_number(s_.tolerance) + ", " +
                               std::to_string(A.rows()) + " unknowns)",
                           static_cast<int>(cg_.iterations()), res);
       X.col(c) = x;
@@ -74,7 +68,7 @@ class Cholmod final : public LinearSolver {
     for (Eigen::Index c = 0; c < B.cols(); ++c)
       r.residual = std::max(r.residual, relative_residual(A, X.col(c), B.col(c)));
     if (!X.allFinite() || !(r.residual < std::max(1e-6, 100 * s_.tolerance)))
-      throw SolverError(what + " solve (cholmod): relative residual " + fmt(r.residual), 0, r.residual);
+      throw SolverError(what + " solve (cholmod): relative residual " + format_number(r.residual), 0, r.residual);
     return r;
   }
 

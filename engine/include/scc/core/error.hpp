@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/Core>
+
 namespace scc {
 
 struct Error : std::runtime_error {
@@ -36,6 +38,10 @@ struct IoError : Error {
 
 // "material.viscosity: expected > 0, got -1"
 std::string expected(const std::string& field, const std::string& expectation, double got);
+
+// Numbers and vectors in messages: "%.6g" and "(x, y, z)" with "%.4g".
+std::string format_number(double v);
+std::string format_vec(const Eigen::Vector3d& v);
 
 }  // namespace scc
 
