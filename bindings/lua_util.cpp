@@ -296,4 +296,22 @@ void push_aabb(lua_State* L, const Aabb& box, int n) {
   lua_setfield(L, -2, "max");
 }
 
+namespace {
+int scratch_gc(lua_State* L) {
+  void* p = lua_touserdata(L, 1);
+  auto destroy = *static_cast<void (**)(void*)>(p);
+  if (destroy) destroy(p);
+  *static_cast<void (**)(void*)>(p) = nullptr;
+  return 0;
+}
+}  // namespace
+
+void set_scratch_metatable(lua_State* L) {
+  if (luaL_newmetatable(L, "scc.scratch")) {
+    lua_pushcfunction(L, scratch_gc);
+    lua_setfield(L, -2, "__gc");
+  }
+  lua_setmetatable(L, -2);
+}
+
 }  // namespace scc::lua

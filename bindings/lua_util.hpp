@@ -123,4 +123,24 @@ decltype(auto) protect(lua_State* L, const char* fname, F&& f) {
   __builtin_unreachable();
 }
 
+// ---- scratch storage ---------------------------------------------------------------------------
+// A C++ value owned by a userdata on the Lua stack, destroyed by __gc. A function that may raise a
+// Lua error (a longjmp, which skips C++ destructors) keeps its vectors and strings here. The
+// destroy pointer comes first so __gc finds it for any T.
+template <class T>
+struct Scratch {
+  void (*destroy)(void*) = nullptr;
+  T value;
+};
+void set_scratch_metatable(lua_State* L);  // on the userdata at the top; creates it on first use
+
+template <class T>
+T& scratch(lua_State* L) {
+  void* mem = lua_newuserdatauv(L, sizeof(Scratch<T>), 0);
+  auto* s = new (mem) Scratch<T>();
+  set_scratch_metatable(L);
+  s->destroy = [](void* p) { static_cast<Scratch<T>*>(p)->~Scratch<T>(); };
+  return s->value;
+}
+
 }  // namespace scc::lua

@@ -244,7 +244,8 @@ int l_rebar_rows(lua_State* L) {
   if (lua_isnoneornil(L, 1)) lua_settop(L, 0), lua_newtable(L);  // all defaults
   check_def_table(L, 1, fname,
                   {"axis", "along", "count", "diameter", "clear_spacing", "center", "from", "to", "rows"});
-  geometry::RebarRowsDef def;
+  // In Lua-owned storage: a raised error (longjmp) must not leak the vector inside.
+  geometry::RebarRowsDef& def = scratch<geometry::RebarRowsDef>(L);
   def.axis = axis_of(L, fname, "axis", "z");
   def.along = axis_of(L, fname, "along", "y");
   if (def.along == def.axis) field_error(L, fname, "along", "an axis other than axis", "the same axis");

@@ -44,35 +44,8 @@ void value_error(lua_State* L, const char* fname, const char* key, const char* e
 namespace {
 
 constexpr const char* kSceneMeta = "scc.scene";
-constexpr const char* kScratchMeta = "scc.scratch";
 constexpr const char* kMaterialMeta = "scc.material";
 constexpr const char* kWallMeta = "scc.wall";
-
-// ---- scratch storage -----------------------------------------------------------------------------
-// A C++ value owned by a userdata on the Lua stack; destroyed by __gc (or when the method returns
-// and the userdata is collected). The destroy pointer comes first so __gc finds it for any T.
-template <class T>
-struct Scratch {
-  void (*destroy)(void*) = nullptr;
-  T value;
-};
-
-int scratch_gc(lua_State* L) {
-  void* p = lua_touserdata(L, 1);
-  auto destroy = *static_cast<void (**)(void*)>(p);
-  if (destroy) destroy(p);
-  *static_cast<void (**)(void*)>(p) = nullptr;
-  return 0;
-}
-
-template <class T>
-T& scratch(lua_State* L) {
-  void* mem = lua_newuserdatauv(L, sizeof(Scratch<T>), 0);
-  auto* s = new (mem) Scratch<T>();
-  luaL_setmetatable(L, kScratchMeta);
-  s->destroy = [](void* p) { static_cast<Scratch<T>*>(p)->~Scratch<T>(); };
-  return s->value;
-}
 
 // An error from a Lua callback run by the engine: the Lua message as it is.
 struct CallbackError : Error {
@@ -1170,11 +1143,6 @@ const luaL_Reg kSceneMethods[] = {
 }  // namespace
 
 void register_scene(lua_State* L) {
-  if (luaL_newmetatable(L, kScratchMeta)) {
-    lua_pushcfunction(L, scratch_gc);
-    lua_setfield(L, -2, "__gc");
-  }
-  lua_pop(L, 1);
   if (luaL_newmetatable(L, kMaterialMeta)) {
     lua_pushcfunction(L, material_tostring);
     lua_setfield(L, -2, "__tostring");
