@@ -142,7 +142,8 @@ for _, eta in ipairs({ 1, 1000 }) do
       local rho, l0 = 1000, 0.005
       local mat = { name = "fluid", density = rho, model = "newtonian", viscosity = eta }
       local scene, n = tank2d{ l0 = l0, W = 0.4, H = 0.2, x1 = 0.1, h = 0.1, material = mat,
-                               scene = { courant = cfl, dt_max = scc.param("dt_max", 1.0) } }
+                               scene = { courant = cfl, dt_max = scc.param("dt_max", 1.0),
+                                         incremental_pressure = scc.param("incremental", true) } }
       local rec = run(scene, { t_end = 0.5 })
       local ok, why = judge(rec, n * rho * l0 * l0, 0.1)
       return { rec = rec, bounded = ok,

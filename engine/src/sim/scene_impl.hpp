@@ -65,7 +65,7 @@ struct Scene::Impl {
   void compute_rheology(double dt);
   double restraint_stress(std::size_t i, double dt);  // Eq. 17 term; advances restraint_strain
   int solve_viscosity(double dt, StepReport& rep);
-  int collision_guard(double dt);
+  int collision_guard(double dt, std::vector<Vec3>& pos, std::vector<Vec3>& vel);
   void free_surface();
   void solve_pressure(double dt, StepReport& rep);
   void correct(double dt);

@@ -288,7 +288,7 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
 // Pairs closer than collision_distance * l0 that still approach each other exchange momentum
 // (restitution e); boundary particles act as infinitely heavy. Each particle computes its own
 // change from the old velocities, so the result does not depend on the loop order.
-int Scene::Impl::collision_guard(double dt) {
+int Scene::Impl::collision_guard(double dt, std::vector<Vec3>& pos, std::vector<Vec3>& vel) {
   const double dc = def.collision_distance * def.spacing;
   if (dc <= 0) return 0;
   const double e = def.collision_restitution;
@@ -299,12 +299,12 @@ int Scene::Impl::collision_guard(double dt) {
   for (long i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
     for (auto j : nbr.of(i)) {
-      const Vec3 r = domain.delta(r_star[i], r_star[j]);
+      const Vec3 r = domain.delta(pos[i], pos[j]);
       const double d = r.norm();
       if (d >= dc || d == 0) continue;
       const Vec3 en = r / d;
-      const Vec3 uj = p.kind[j] == ParticleKind::fluid ? u_star[j] : p.velocity[j];
-      const double vn = (u_star[i] - uj).dot(en);
+      const Vec3 uj = p.kind[j] == ParticleKind::fluid ? vel[j] : p.velocity[j];
+      const double vn = (vel[i] - uj).dot(en);
       if (vn <= 0) continue;
       double share = 1.0;
       if (p.kind[j] == ParticleKind::fluid) {
@@ -319,8 +319,8 @@ int Scene::Impl::collision_guard(double dt) {
   if (count == 0) return 0;
   for (long i = 0; i < n; ++i)
     if (p.kind[i] == ParticleKind::fluid && du[i].squaredNorm() > 0) {
-      u_star[i] += du[i];
-      r_star[i] += dt * du[i];
+      vel[i] += du[i];
+      pos[i] += dt * du[i];
     }
   return count;
 }
@@ -568,13 +568,15 @@ StepReport Scene::step() {
     if (s.p.kind[i] == ParticleKind::fluid) s.r_star[i] = s.p.position[i] + dt * s.u_star[i];
     else s.r_star[i] = s.p.position[i];
   }
-  rep.collisions = s.collision_guard(dt);
+  rep.collisions = s.collision_guard(dt, s.r_star, s.u_star);
   s.free_surface();
   double t4 = omp_get_wtime();
   s.solve_pressure(dt, rep);
   double t5 = omp_get_wtime();
   rep.t_pressure = t5 - t4;
   s.correct(dt);
+  // Again after the pressure correction, which can push a particle through a wall in one step.
+  rep.collisions += s.collision_guard(dt, s.p.position, s.p.velocity);
   if (s.need_strain) {
     for (long i = 0; i < n; ++i)
       if (s.p.kind[i] == ParticleKind::fluid && s.p.branch[i] == static_cast<std::int8_t>(rheology::Branch::yielded))
