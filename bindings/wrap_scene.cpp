@@ -388,6 +388,7 @@ int scene_rebars(lua_State* L) {
   a.bars = check_bars(L, 2, fname);
   read_wall_name(L, 3, fname, box, a, "rebars");
   read_slip(L, 3, fname, a.def);
+  a.def.surface_guard = false;  // a bar is one particle thick: no wall surface to measure from
   auto& r = scratch<std::optional<RebarRestraintDef>>(L);
   if (lua_getfield(L, 3, "restraint") != LUA_TNIL) {
     int t = lua_gettop(L);

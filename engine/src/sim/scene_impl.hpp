@@ -66,6 +66,7 @@ struct Scene::Impl {
   double restraint_stress(std::size_t i, double dt);  // Eq. 17 term; advances restraint_strain
   int solve_viscosity(double dt, StepReport& rep);
   int collision_guard(double dt, std::vector<Vec3>& pos, std::vector<Vec3>& vel);
+  int surface_guard();  // fluid kept 0.3 l0 off wall surfaces; returns how many were put back
   void free_surface();
   void solve_pressure(double dt, StepReport& rep);
   void correct(double dt);

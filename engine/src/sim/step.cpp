@@ -325,6 +325,38 @@ int Scene::Impl::collision_guard(double dt, std::vector<Vec3>& pos, std::vector<
   return count;
 }
 
+// Fluid that came closer than 0.3 l0 to a fixed wall surface (through a gap between wall particles) is
+// put back there and loses the velocity component into the wall. The wall surface lies l0/2 in
+// front of the first-layer particles, along their normals.
+int Scene::Impl::surface_guard() {
+  const double l0 = def.spacing;
+  const double h_min = 0.3 * l0;
+  const long n = static_cast<long>(p.size());
+  int count = 0;
+#pragma omp parallel for schedule(static) reduction(+ : count)
+  for (long i = 0; i < n; ++i) {
+    if (p.kind[i] != ParticleKind::fluid) continue;
+    double best = 1.5 * l0;
+    std::int32_t jw = -1;
+    for (auto j : nbr.of(i)) {
+      if (p.kind[j] != ParticleKind::wall || !active[j]) continue;
+      const WallState& w = walls[p.wall[j]];
+      if (!w.def.surface_guard || w.motion) continue;  // moving edges (a lifting gate) push fluid into the floor
+      const double d = domain.delta(p.position[j], p.position[i]).norm();
+      if (d < best) { best = d; jw = j; }
+    }
+    if (jw < 0) continue;
+    const Vec3& nrm = p.normal[jw];
+    const double h = domain.delta(p.position[jw], p.position[i]).dot(nrm) - 0.5 * l0;
+    if (h >= h_min) continue;
+    p.position[i] += (h_min - h) * nrm;
+    const double vn = (p.velocity[i] - p.velocity[jw]).dot(nrm);
+    if (vn < 0) p.velocity[i] -= vn * nrm;
+    ++count;
+  }
+  return count;
+}
+
 // Number density at the predicted positions and the free-surface flags: n* < beta n0 and fewer
 // than surface_count * N0 neighbours (the second test keeps interior particles with a momentary
 // low density from losing their pressure). Wall particles with no fluid within re_laplacian take
@@ -577,6 +609,7 @@ StepReport Scene::step() {
   s.correct(dt);
   // Again after the pressure correction, which can push a particle through a wall in one step.
   rep.collisions += s.collision_guard(dt, s.p.position, s.p.velocity);
+  rep.collisions += s.surface_guard();
   if (s.need_strain) {
     for (long i = 0; i < n; ++i)
       if (s.p.kind[i] == ParticleKind::fluid && s.p.branch[i] == static_cast<std::int8_t>(rheology::Branch::yielded))

@@ -66,6 +66,10 @@ struct WallDef {
   // A moving wall (the L-box gate) can slide into a slot: its particles inside this box take no
   // part in anything (density, pressure, viscosity). Empty box (lo == hi) = none.
   Aabb hidden_region;
+  // Keep fluid at least 0.3 l0 above the wall surface, measured along the wall particles' normals
+  // (fluid can slip between the wall particles of a lattice, through the gaps the 0.5 l0 collision
+  // guard leaves open). Off for bars: a bar one particle thick has no meaningful normal.
+  bool surface_guard = true;
 };
 
 // Boundary particles as produced by the geometry library: one entry per particle.
@@ -99,7 +103,7 @@ struct StepReport {
   double viscosity_residual = 0;
   int pressure_iterations = 0;
   double pressure_residual = 0;
-  int collisions = 0;     // pairs pushed apart by the collision guard
+  int collisions = 0;     // pairs pushed apart by the collision guard + particles put back off a wall surface
   int surface_particles = 0;
   double max_speed = 0;   // m/s, fluid, after the step
   double kinetic_energy = 0;  // J (per metre depth in 2D)
