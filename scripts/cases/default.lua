@@ -4,5 +4,6 @@
 --   sccflow scripts/cases/default.lua --set spacing=0.0125
 params = params or {}
 if params.spacing == nil then params.spacing = 0.025 end
+if params.t_end == nil then params.t_end = 15 end  -- s: the front creeps on at about 1 cm/s after 10 s
 local here = debug.getinfo(1, "S").source:match("^@(.*[/\\])") or "./"
 return dofile(here .. "lbox_spmp.lua")

@@ -135,21 +135,26 @@ end)
 --    dam break of a 0.1 x 0.1 m block at l0 = 5 mm. Courant >= 0.5 with the low viscosity is a
 --    documented limit: a step then carries a particle as far as the collision distance (0.5 l0);
 --    at 1.0 the first step puts the bottom row a whole l0 into the floor (docs/stability.md).
+-- Each with the pressure predictor (the default) and with the plain projection: at courant >= 0.5
+-- the predictor's explicit old-pressure gradient is a documented limit (docs/stability.md).
+for _, scheme in ipairs({ "predictor", "plain" }) do
 for _, eta in ipairs({ 1, 1000 }) do
   for _, cfl in ipairs({ 0.1, 0.2, 0.5, 1.0 }) do
-    case(string.format("courant_%.1f_eta_%g", cfl, eta), (cfl >= 0.5 and eta < 10) and "limit" or "bounded",
-         string.format("Newtonian %g Pa s, courant %.1f, dt_max 1 s", eta, cfl), function()
+    local limit = cfl >= 0.5 and (eta < 10 or scheme == "predictor")
+    case(string.format("courant_%.1f_eta_%g%s", cfl, eta, scheme == "plain" and "_plain" or ""), limit and "limit" or "bounded",
+         string.format("Newtonian %g Pa s, courant %.1f, dt_max 1 s, %s", eta, cfl, scheme), function()
       local rho, l0 = 1000, 0.005
       local mat = { name = "fluid", density = rho, model = "newtonian", viscosity = eta }
       local scene, n = tank2d{ l0 = l0, W = 0.4, H = 0.2, x1 = 0.1, h = 0.1, material = mat,
                                scene = { courant = cfl, dt_max = scc.param("dt_max", 1.0),
-                                         incremental_pressure = scc.param("incremental", true) } }
+                                         incremental_pressure = scheme == "predictor" } }
       local rec = run(scene, { t_end = 0.5 })
       local ok, why = judge(rec, n * rho * l0 * l0, 0.1)
       return { rec = rec, bounded = ok,
                note = why ~= "" and why or string.format("dt %.2g..%.2g s", rec.dt_min, rec.dt_maxs) }
     end)
   end
+end
 end
 
 -- 3. Yield stress far above the stress in the block (rho g h = 2.3 kPa at the floor): a 0.1 x 0.1 m

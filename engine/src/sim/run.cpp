@@ -76,6 +76,7 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step) {
     writer->set_attribute("status", "running");
     write_frame(*writer, *this, s.need_rheology);
   }
+  double last_frame = s.time;
   double next_frame = s.time + d.output_every;
   double next_progress = wall0 + d.progress_every;
   const double t_start = s.time;
@@ -95,6 +96,7 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step) {
       const bool go_on = on_step ? on_step(st) : true;
       if (writer && s.time >= next_frame - 1e-12) {
         write_frame(*writer, *this, s.need_rheology);
+        last_frame = s.time;
         while (next_frame <= s.time + 1e-12) next_frame += d.output_every;
       }
       const double now = omp_get_wtime();
@@ -124,7 +126,8 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step) {
   rep.time = s.time;
   rep.wall_time = omp_get_wtime() - wall0;
   if (writer) {
-    if (writer->frames() == 0 || s.time > next_frame - d.output_every + 1e-12) write_frame(*writer, *this, s.need_rheology);
+    // The final state, unless it is the last frame already (a repeated time confuses readers).
+    if (writer->frames() == 0 || s.time > last_frame) write_frame(*writer, *this, s.need_rheology);
     writer->set_attribute("status", "finished: " + rep.stop_reason);
     writer->set_attribute("steps", double(rep.steps));
     writer->close(rep.wall_time);
