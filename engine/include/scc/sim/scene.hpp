@@ -42,7 +42,7 @@ struct SceneDef {
   Vec3 periodic_hi{0, 0, 0};
   Vec3 body_force{0, 0, 0};  // extra acceleration, m/s^2 (pressure-gradient stand-in for channel flows)
   double max_speed = 100;    // m/s; a particle faster than this stops the run (NumericalError)
-  int threads = 1;           // OpenMP threads, 0 = the OpenMP default; 1 by default: see docs/benchmarks.md
+  int threads = 0;           // OpenMP threads, 0 = the OpenMP default (all cores; see docs/benchmarks.md), >= 0
 };
 
 struct MaterialDef {
