@@ -61,6 +61,7 @@ struct Scene::Impl {
     return 1.0 + dj / std::max(hi, 0.25 * def.spacing);
   }
   void update_walls(double t_new, double dt);
+  std::vector<int> row_offsets(const std::vector<std::int32_t>& rows, const std::vector<Vec3>& pos, double re) const;
   double choose_dt() const;
   void compute_rheology(double dt);
   double restraint_stress(std::size_t i, double dt);  // Eq. 17 term; advances restraint_strain

@@ -31,6 +31,24 @@ void to_eigen(std::size_t n, const std::vector<int>& outer, const std::vector<in
 
 }  // namespace
 
+// Row offsets of a CSR matrix over the unknowns `rows`: the diagonal plus one entry per unknown
+// neighbour within re (weights > 0) at positions pos.
+std::vector<int> Scene::Impl::row_offsets(const std::vector<std::int32_t>& rows, const std::vector<Vec3>& pos,
+                                          double re) const {
+  const long m = static_cast<long>(rows.size());
+  std::vector<int> outer(m + 1, 0);
+#pragma omp parallel for schedule(static)
+  for (long r = 0; r < m; ++r) {
+    const auto i = rows[r];
+    int cnt = 1;
+    for (auto j : nbr.of(i))
+      if (unknown[j] >= 0 && weight(domain.delta(pos[i], pos[j]).norm(), re) > 0) ++cnt;
+    outer[r + 1] = cnt;
+  }
+  for (long r = 0; r < m; ++r) outer[r + 1] += outer[r];
+  return outer;
+}
+
 void Scene::Impl::update_walls(double t_new, double dt) {
   for (auto& w : walls) {
     if (w.motion) {
@@ -210,16 +228,7 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
     }
   }
 
-  std::vector<int> outer(m + 1, 0);
-#pragma omp parallel for schedule(static)
-  for (long r = 0; r < m; ++r) {
-    const auto i = rows[r];
-    int cnt = 1;
-    for (auto j : nbr.of(i))
-      if (unknown[j] >= 0 && weight(domain.delta(p.position[i], p.position[j]).norm(), re) > 0) ++cnt;
-    outer[r + 1] = cnt;
-  }
-  for (long r = 0; r < m; ++r) outer[r + 1] += outer[r];
+  const std::vector<int> outer = row_offsets(rows, p.position, re);
   std::vector<int> inner(outer[m]);
   std::vector<double> val(outer[m]);
   Eigen::MatrixXd B(m, 3), X(m, 3);
@@ -424,16 +433,7 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
     if (predictor) return u_star[j] + (dt / p.density[j]) * grad_old[j];
     return u_star[j];
   };
-  std::vector<int> outer(m + 1, 0);
-#pragma omp parallel for schedule(static)
-  for (long r = 0; r < m; ++r) {
-    const auto i = rows[r];
-    int cnt = 1;
-    for (auto j : nbr.of(i))
-      if (unknown[j] >= 0 && weight(domain.delta(r_star[i], r_star[j]).norm(), re_l) > 0) ++cnt;
-    outer[r + 1] = cnt;
-  }
-  for (long r = 0; r < m; ++r) outer[r + 1] += outer[r];
+  const std::vector<int> outer = row_offsets(rows, r_star, re_l);
   std::vector<int> inner(outer[m]);
   std::vector<double> val(outer[m]);
   Eigen::MatrixXd B(m, 1), X(m, 1);
