@@ -1,0 +1,63 @@
+-- Slump-flow test (JIS A 1150 / EN 12350-8 cone: 300 mm high, 200 mm base, 100 mm top) of the
+-- paper's concretes, SPMP with the simplified VGM (Table 4) on a steel base plate with wall slip
+-- (Eq. 18). The cone is lifted at `lift_speed`; the script prints the slump flow (mean spread
+-- diameter), t500 (time to a 500 mm spread) and the slump, and writes the run for ParaView.
+-- The paper withholds its measured SL, SF and t500 (Table 2) as an independent check.
+--   sccflow scripts/cases/slump_flow.lua --set series=2 --set spacing=0.01
+local scc = require "scc"
+
+local series = scc.param("series", 1)
+local spacing = scc.param("spacing", 0.02)        -- m
+local t_end = scc.param("t_end", 20)              -- s
+local lift = scc.param("lift_speed", 0.1)         -- m/s, cone lifted 0.3 m in 3 s
+local plate = scc.param("plate", 1.0)             -- m, square base plate
+local h_cone, r_base, r_top = 0.3, 0.1, 0.05      -- m
+
+local row = series == 1 and "concrete_1" or "concrete_2"
+local material = scc.materials.table4(row)
+material.name, material.density = row, (series == 1 and 2300 or 1876)
+local slip = series == 1 and { tau_sy = 148, eta_s = 4.36 } or { tau_sy = 145, eta_s = 4.36 }
+
+local c = plate / 2
+local scene = scc.scene{ dim = 3, spacing = spacing, dt_max = scc.param("dt_max", 2e-3) }
+local base = scc.geometry.open_box{ min = { 0, 0, 0 }, max = { plate, plate, h_cone + 0.1 } }
+scene:walls(base, { name = "plate", slip = slip })
+-- The cone: walls sampled outside the frustum (3 layers), open at the top and at the base.
+local inner = scc.geometry.frustum{ a = { c, c, 0 }, b = { c, c, h_cone }, radius_a = r_base, radius_b = r_top }
+local cone = scc.geometry.formwork{ cavity = { inner }, openings = {
+  scc.geometry.box{ min = { -1, -1, -1 }, max = { plate + 1, plate + 1, 0 } },
+  scc.geometry.box{ min = { -1, -1, h_cone }, max = { plate + 1, plate + 1, h_cone + 1 } } } }
+scene:walls(cone, { name = "cone", slip = slip })
+scene:moving_wall("cone", { displacement = function(t) return 0, 0, lift * t end })
+local mat = scene:material(material)
+local n = scene:fill(inner, mat, { formwork = cone })
+print(string.format("slump flow, concrete No. %d: %d particles of %.0f mm (cone %.2f L)", series, n, spacing * 1000,
+                    math.pi * h_cone / 3 * (r_base ^ 2 + r_base * r_top + r_top ^ 2) * 1000))
+
+-- Spread: the mean of the concrete's extents along x and y (particle centres + l0).
+local function spread(s)
+  local x1, x0 = s:flow_front{ axis = "x", sign = 1 }, s:flow_front{ axis = "x", sign = -1 }
+  local y1, y0 = s:flow_front{ axis = "y", sign = 1 }, s:flow_front{ axis = "y", sign = -1 }
+  return ((x1 - x0) + (y1 - y0)) / 2
+end
+local t500
+local result = scene:run{
+  t_end = t_end, stop = "rest", rest_energy = scc.param("rest_energy", 2e-6), rest_min_time = h_cone / lift + 0.5,
+  output = scc.output_dir("slump_flow_" .. series .. ".h5"), every = 0.25, case_name = "slump_flow_" .. series,
+  on_step = function(info)
+    if not t500 and spread(scene) >= 0.5 then t500 = info.time end
+    return true
+  end,
+  probes = { every = 0.1, csv = scc.output_dir("slump_flow_" .. series .. ".csv"), columns = {
+    { "spread", spread },
+    { "height", function(s) return s:surface_height{ x = c, y = c, radius = 1.5 * spacing } end },
+    { "kinetic_energy", function(s) return s:kinetic_energy() end } } },
+}
+local sf = spread(scene)
+local h = scene:surface_height{ x = c, y = c, radius = 1.5 * spacing }
+print(string.format("stopped (%s) at t = %.2f s after %d steps; wall time %.1f s", result.stop_reason, result.time,
+                    result.steps, result.wall_time))
+print(string.format("slump flow SF = %.0f mm, t500 = %s, slump SL = %.1f cm (centre height %.0f mm)", sf * 1000,
+                    t500 and string.format("%.2f s (from the start of the lift)", t500) or "not reached",
+                    (h_cone - (h == h and h or 0)) * 100, (h == h and h or 0) * 1000))
+return { spread = sf, t500 = t500, result = result }
