@@ -553,6 +553,13 @@ int scene_fill(lua_State* L) {
   protect(L, fname, [&] {
     if (!a.formwork) a.formwork = geometry::Formwork{{*a.region}, {}, {}};
     a.points = geometry::fill(*a.region, *a.formwork, lat, a.exclude, a.bars);
+    if (a.points.empty()) {
+      const Aabb b = a.region->bounds();
+      const Vec3 size = b.hi - b.lo;
+      throw ConfigError("no lattice point of spacing " + format_number(lat.spacing) + " m lies in the region " +
+                        a.region->describe() + " (size " + format_vec(size) +
+                        " m) inside the formwork; lengths are in metres");
+    }
     box.scene->add_fluid(material, a.points, velocity);
   });
   lua_pushinteger(L, static_cast<lua_Integer>(a.points.size()));

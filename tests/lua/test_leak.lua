@@ -25,3 +25,27 @@ f:close()
 os.remove(out)
 os.remove((out:gsub("%.h5$", ".xmf")))
 print("ok")
+
+-- A particle placed outside the formwork is refused when the scene starts.
+do
+  local s = scc.scene{ dim = 2, spacing = 0.01 }
+  s:walls(scc.geometry.open_box{ min = { 0, 0 }, max = { 0.1, 0.1 } }, { name = "b" })
+  local m = s:material{ name = "c", density = 2300, model = "newtonian", viscosity = 1 }
+  s:add_particles(m, { { 0.5, 0.05 } })
+  local ok2, msg2 = pcall(function() return s:run{ t_end = 0.01, progress = false } end)
+  assert(not ok2 and msg2:find("lies outside the formwork", 1, true), msg2)
+  print(msg2)
+end
+
+-- Lengths in millimetres by mistake: the fill finds no lattice point and says so.
+do
+  local s = scc.scene{ dim = 3, spacing = 10 }
+  local b = scc.geometry.open_box{ min = { 0, 0, 0 }, max = { 1, 1, 1 } }
+  local m = s:material{ name = "c", density = 2300, model = "newtonian", viscosity = 1 }
+  local ok3, msg3 = pcall(function()
+    return s:fill(scc.geometry.box{ min = { 0, 0, 0 }, max = { 0.5, 0.5, 0.5 } }, m, { formwork = b })
+  end)
+  assert(not ok3 and msg3:find("no lattice point of spacing 10 m", 1, true), msg3)
+  print(msg3)
+end
+print("ok")
