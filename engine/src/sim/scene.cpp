@@ -240,18 +240,13 @@ void Scene::initialize() {
   s.update_walls(0.0, 0.0);
 
   // Fluid placed outside the formwork (beyond the boundary particles, less the open up side).
-  if (s.has_bounds) {
-    const int up = d.dim - 1;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (p.kind[i] != ParticleKind::fluid) continue;
-      for (int k = 0; k < d.dim; ++k) {
-        if (d.periodic[k]) continue;
-        if (p.position[i][k] < s.bounds.lo[k] || (k != up && p.position[i][k] > s.bounds.hi[k]))
-          throw ConfigError("fill: fluid particle at " + format_vec(p.position[i]) + " lies outside the formwork (" +
-                            "xyz"[k] + " beyond the boundary particles, which span " + format_number(s.bounds.lo[k]) +
-                            " .. " + format_number(s.bounds.hi[k]) + " m)");
-      }
-    }
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    bool below = false;
+    if (p.kind[i] != ParticleKind::fluid) continue;
+    if (const int k = s.outside_bounds(p.position[i], 0.0, below); k >= 0)
+      throw ConfigError("fill: fluid particle at " + format_vec(p.position[i]) + " lies outside the formwork (" + "xyz"[k] +
+                        " beyond the boundary particles, which span " + format_number(s.bounds.lo[k]) + " .. " +
+                        format_number(s.bounds.hi[k]) + " m)");
   }
 
   // Overlap check: a fluid particle closer than 0.5 l0 to any other particle is a set-up error

@@ -51,6 +51,18 @@ struct Scene::Impl {
   std::vector<Vec3> grad_old;           // pressure predictor: grad p^n at r^n (empty: plain scheme)
 
   void check_not_initialized(const char* what) const;
+  // Axis (0..2) on which x lies more than tol beyond the boundary particles' bounds (the up axis
+  // only below), or -1; `below` tells the side.
+  int outside_bounds(const Vec3& x, double tol, bool& below) const {
+    if (!has_bounds) return -1;
+    const int up = def.dim - 1;
+    for (int k = 0; k < def.dim; ++k) {
+      if (def.periodic[k]) continue;
+      below = x[k] < bounds.lo[k] - tol;
+      if (below || (k != up && x[k] > bounds.hi[k] + tol)) return k;
+    }
+    return -1;
+  }
   // No-slip walls (Morris et al. 1997): boundary particle j, at depth d_j behind the wall surface,
   // carries for fluid particle i (at height h_i above it) the velocity u_w - (beta - 1)(u_i - u_w),
   // beta = 1 + d_j / max(h_i, l0/4), so the velocity vanishes on the wall surface, not on the

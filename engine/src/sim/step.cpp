@@ -519,25 +519,18 @@ void Scene::Impl::correct(double dt) {
 }
 
 void Scene::Impl::check_state() const {
-  const int up = def.dim - 1;
   const double tol = 2 * def.spacing;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
-    if (has_bounds) {
-      const Vec3& x = p.position[i];
-      for (int k = 0; k < def.dim; ++k) {
-        if (def.periodic[k]) continue;
-        const bool below = x[k] < bounds.lo[k] - tol, above = k != up && x[k] > bounds.hi[k] + tol;
-        if (below || above) {
-          char buf[200];
-          std::snprintf(buf, sizeof buf, "step %ld (t = %.6g s): fluid particle %zu of material '%s' at ", steps, time,
-                        i, materials[p.material[i]].name.c_str());
-          throw NumericalError(std::string(buf) + format_vec(x) + " has left the formwork (beyond the boundary particles on " +
-                               "xyz"[k] + (below ? " below " : " above ") +
-                               std::to_string(below ? bounds.lo[k] : bounds.hi[k]) +
-                               " m): it leaked through a wall or over its top; refine the spacing, raise the walls or lower courant");
-        }
-      }
+    bool below = false;
+    if (const int k = outside_bounds(p.position[i], tol, below); k >= 0) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "step %ld (t = %.6g s): fluid particle %zu of material '%s' at ", steps, time, i,
+                    materials[p.material[i]].name.c_str());
+      throw NumericalError(std::string(buf) + format_vec(p.position[i]) +
+                           " has left the formwork (beyond the boundary particles on " + "xyz"[k] +
+                           (below ? " below " : " above ") + format_number(below ? bounds.lo[k] : bounds.hi[k]) +
+                           " m): it leaked through a wall or over its top; refine the spacing, raise the walls or lower courant");
     }
     const double s = p.velocity[i].norm();
     if (!std::isfinite(s) || !p.position[i].allFinite() || s > def.max_speed) {
