@@ -10,7 +10,8 @@ local series = scc.param("series", 1)
 local spacing = scc.param("spacing", 0.02)        -- m
 local t_end = scc.param("t_end", 20)              -- s
 local lift = scc.param("lift_speed", 0.1)         -- m/s, cone lifted 0.3 m in 3 s
-local plate = scc.param("plate", 1.0)             -- m, square base plate
+local plate = scc.param("plate", 0.8)             -- m, square base plate
+local rim = scc.param("rim", 0.05)                -- m, height of the plate's rim walls
 local h_cone, r_base, r_top = 0.3, 0.1, 0.05      -- m
 
 local row = series == 1 and "concrete_1" or "concrete_2"
@@ -20,7 +21,7 @@ local slip = series == 1 and { tau_sy = 148, eta_s = 4.36 } or { tau_sy = 145, e
 
 local c = plate / 2
 local scene = scc.scene{ dim = 3, spacing = spacing, dt_max = scc.param("dt_max", 2e-3) }
-local base = scc.geometry.open_box{ min = { 0, 0, 0 }, max = { plate, plate, h_cone + 0.1 } }
+local base = scc.geometry.open_box{ min = { 0, 0, 0 }, max = { plate, plate, rim } }
 scene:walls(base, { name = "plate", slip = slip })
 -- The cone: walls sampled outside the frustum (3 layers), open at the top and at the base.
 local inner = scc.geometry.frustum{ a = { c, c, 0 }, b = { c, c, h_cone }, radius_a = r_base, radius_b = r_top }
