@@ -51,6 +51,20 @@ struct Scene::Impl {
   std::vector<Vec3> grad_old;           // pressure predictor: grad p^n at r^n (empty: plain scheme)
 
   void check_not_initialized(const char* what) const;
+  // The nearest first-layer particle within 1.5 l0 of fluid particle i whose wall passes `accept`,
+  // or -1 (the wall a particle touches, for the slip stress and the surface guard).
+  template <class Accept>
+  std::int32_t nearest_wall(std::size_t i, Accept&& accept) const {
+    double best = 1.5 * def.spacing;
+    std::int32_t found = -1;
+    for (auto j : nbr.of(i)) {
+      if (p.kind[j] != ParticleKind::wall || !accept(walls[p.wall[j]])) continue;
+      const double d = domain.delta(p.position[i], p.position[j]).norm();
+      if (d < best) { best = d; found = j; }
+    }
+    return found;
+  }
+
   // Axis (0..2) on which x lies more than tol beyond the boundary particles' bounds (the up axis
   // only below), or -1; `below` tells the side.
   int outside_bounds(const Vec3& x, double tol, bool& below) const {

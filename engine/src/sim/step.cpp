@@ -197,12 +197,7 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
 #pragma omp parallel for schedule(static)
     for (long r = 0; r < m; ++r) {
       const auto i = rows[r];
-      double best = 1.5 * l0;
-      for (auto j : nbr.of(i)) {
-        if (p.kind[j] != ParticleKind::wall || walls[p.wall[j]].def.slip != WallSlip::murata) continue;
-        const double d = domain.delta(p.position[i], p.position[j]).norm();
-        if (d < best) { best = d; slip_wall[i] = j; }
-      }
+      slip_wall[i] = nearest_wall(i, [&](const WallState& w) { return w.def.slip == WallSlip::murata; });
     }
   }
 
@@ -345,15 +340,8 @@ int Scene::Impl::surface_guard() {
 #pragma omp parallel for schedule(static) reduction(+ : count)
   for (long i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
-    double best = 1.5 * l0;
-    std::int32_t jw = -1;
-    for (auto j : nbr.of(i)) {
-      if (p.kind[j] != ParticleKind::wall || !active[j]) continue;
-      const WallState& w = walls[p.wall[j]];
-      if (!w.def.surface_guard || w.motion) continue;  // moving edges (a lifting gate) push fluid into the floor
-      const double d = domain.delta(p.position[j], p.position[i]).norm();
-      if (d < best) { best = d; jw = j; }
-    }
+    // Moving walls are left out: the edge of a lifting gate pushed fluid into the floor.
+    const std::int32_t jw = nearest_wall(i, [](const WallState& w) { return w.def.surface_guard && !w.motion; });
     if (jw < 0) continue;
     const Vec3& nrm = p.normal[jw];
     const double h = domain.delta(p.position[jw], p.position[i]).dot(nrm) - 0.5 * l0;
