@@ -117,14 +117,15 @@ for _, ratio in ipairs({ 1e2, 1e4, 1e6 }) do
   end)
 end
 
--- 1b. The same dam break at l0 = 5 mm with a Newtonian 10 Pa s fluid: a known defect (the run
---     blows up near t = 0.1 s, docs/stability.md "dam break at l0 = 5 mm").
-case("dam_break_5mm", "bounded", "Newtonian 10 Pa s dam break at l0 = 5 mm (known defect)", function()
+-- 1b. The same dam break at l0 = 5 mm with a Newtonian 10 Pa s fluid: it blew up near t = 0.1 s
+--     with the collision distance 0.5 l0 (pairs closing to 0.55 l0 in the stretched foot, see
+--     docs/stability.md); `--set collision_distance=0.5` shows it again.
+case("dam_break_5mm", "bounded", "Newtonian 10 Pa s dam break at l0 = 5 mm", function()
   local rho, l0 = 2300, 0.005
   local mat = { name = "fluid", density = rho, model = "newtonian", viscosity = 10 }
   local scene, n = tank2d{ l0 = l0, W = 0.4, H = 0.3, x1 = 0.1, h = 0.2, material = mat,
-                           scene = { collision_distance = scc.param("collision_distance", 0.5),
-                                     re_laplacian = scc.param("re_laplacian", 3.1) } }
+                           scene = { collision_distance = scc.param("collision_distance", nil),
+                                     re_laplacian = scc.param("re_laplacian", nil) } }
   local rec = run(scene, { t_end = 0.5 })
   local ok, why = judge(rec, n * rho * l0 * l0, 0.2)
   local front = rec.ok and scene:flow_front{ axis = "x" } or 0 / 0
@@ -132,15 +133,15 @@ case("dam_break_5mm", "bounded", "Newtonian 10 Pa s dam break at l0 = 5 mm (know
 end)
 
 -- 2. Time step: courant 0.1 ... 1.0 with dt_max = 1 s, Newtonian eta = 1 and 1000 Pa s; the
---    dam break of a 0.1 x 0.1 m block at l0 = 5 mm. Courant >= 0.5 with the low viscosity is a
---    documented limit: a step then carries a particle as far as the collision distance (0.5 l0);
---    at 1.0 the first step puts the bottom row a whole l0 into the floor (docs/stability.md).
--- Each with the pressure predictor (the default) and with the plain projection: at courant >= 0.5
--- the predictor's explicit old-pressure gradient is a documented limit (docs/stability.md).
+--    dam break of a 0.1 x 0.1 m block at l0 = 5 mm. Courant 1.0 with the low viscosity is a
+--    documented limit: the first steps put the bottom row a whole l0 into the floor; with the
+--    pressure predictor (the default) courant 1.0 is a limit at any viscosity: its explicit
+--    old-pressure gradient then carries particles through a wall (docs/stability.md).
+-- Each with the pressure predictor and with the plain projection.
 for _, scheme in ipairs({ "predictor", "plain" }) do
 for _, eta in ipairs({ 1, 1000 }) do
   for _, cfl in ipairs({ 0.1, 0.2, 0.5, 1.0 }) do
-    local limit = cfl >= 0.5 and (eta < 10 or scheme == "predictor")
+    local limit = cfl >= 1.0 and (eta < 10 or scheme == "predictor")
     case(string.format("courant_%.1f_eta_%g%s", cfl, eta, scheme == "plain" and "_plain" or ""), limit and "limit" or "bounded",
          string.format("Newtonian %g Pa s, courant %.1f, dt_max 1 s, %s", eta, cfl, scheme), function()
       local rho, l0 = 1000, 0.005

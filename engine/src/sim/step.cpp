@@ -388,7 +388,8 @@ void Scene::Impl::free_surface() {
 
 // PPE with the mixed source of Tanaka and Masunaga (2010):
 //   (1/rho) lap p - alpha p / dt^2 = (1 - gamma) div u* / dt - gamma (n* - n0) / (n0 dt^2)
-// arithmetic-mean pair density, p = 0 on the free surface, wall particles as unknowns.
+// arithmetic-mean pair density, p = 0 on the free surface, wall particles as unknowns; for a
+// particle with a free-surface neighbour within re_density, n* - n0 is replaced by max(n* - n0, 0).
 void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
   const double l0 = def.spacing;
   const double re_l = def.re_laplacian * l0;
@@ -432,6 +433,7 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
     const auto i = rows[r];
     double diag = alpha;
     double div = 0;
+    bool near_surface = false;
     int at = outer[r];
     int diag_at = -1;
     for (auto j : nbr.of(i)) {
@@ -439,7 +441,10 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
       const Vec3 rij = domain.delta(r_star[i], r_star[j]);
       const double d = rij.norm();
       const double wd = weight(d, re_d);
-      if (wd > 0) div += (vel(j) - vel(i)).dot(rij) * wd / (d * d);
+      if (wd > 0) {
+        div += (vel(j) - vel(i)).dot(rij) * wd / (d * d);
+        near_surface = near_surface || (p.surface[j] && p.kind[j] == ParticleKind::fluid);
+      }
       if (p.kind[j] == ParticleKind::dummy) continue;
       const double w = weight(d, re_l);
       if (w == 0) continue;
@@ -458,7 +463,12 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
     inner[diag_at] = static_cast<int>(r);
     val[diag_at] = diag;
     div *= gd;
-    const double src = (1.0 - gamma) * div / dt - gamma * (p.number_density[i] - n0) / (n0 * dt * dt);
+    // Next to the free surface a low n* is the truncated neighbourhood, not an expansion: there
+    // only compression is corrected (else the term pulls the surface rows outwards for ever,
+    // docs/stability.md "no_flow").
+    double dn = p.number_density[i] - n0;
+    if (near_surface) dn = std::max(dn, 0.0);
+    const double src = (1.0 - gamma) * div / dt - gamma * dn / (n0 * dt * dt);
     B(r, 0) = -src;
     X(r, 0) = p.pressure[i];
   }

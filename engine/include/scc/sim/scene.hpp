@@ -27,7 +27,7 @@ struct SceneDef {
   double courant = 0.2;         // dt <= courant * l0 / |u|max and <= courant sqrt(l0 / |g + f|), (0, 1]
   double dt_max = 1e-3;         // s, > 0
   double dt_min = 1e-7;         // s, a step below this stops the run with NumericalError
-  double collision_distance = 0.5;     // in l0, pairs closer than this are pushed apart, [0, 1)
+  double collision_distance = 0.8;     // in l0, pairs closer than this are pushed apart, [0, 1)
   double collision_restitution = 0.2;  // [0, 1]
   double density_weight = 0.01;        // gamma: share of the density-deviation source in the PPE, [0, 1]
   double compressibility = 0;          // alpha, Pa^-1, weak compressibility of the PPE, >= 0
