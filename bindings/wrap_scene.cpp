@@ -389,6 +389,14 @@ int scene_rebars(lua_State* L) {
   read_wall_name(L, 3, fname, box, a, "rebars");
   read_slip(L, 3, fname, a.def);
   a.def.surface_guard = false;  // a bar is one particle thick: no wall surface to measure from
+  {
+    // Fluid touches a bar at R + l0/2 from its axis; its particles sit on rings of radius
+    // R - l0/2 (l0 from the fluid) or, for R <= l0/2, on the axis (R + l0/2 from the fluid).
+    const double l0 = box.scene->def().spacing;
+    double contact = l0;
+    for (const auto& b : a.bars) contact = std::min(contact, b.radius > l0 / 2 ? l0 : b.radius + l0 / 2);
+    a.def.contact = contact;
+  }
   auto& r = scratch<std::optional<RebarRestraintDef>>(L);
   if (lua_getfield(L, 3, "restraint") != LUA_TNIL) {
     int t = lua_gettop(L);

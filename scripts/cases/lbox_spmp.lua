@@ -1,6 +1,6 @@
 -- The paper's L-box with rebars, SPMP (one concrete particle kind, simplified VGM, Eqs. 4-7), wall
 -- slip (Eq. 18) and rebar restraint (Eq. 17) with the Table 4 constants of concrete No. 1 or No. 2.
--- Runs until the flow stops; prints the heights at I-IV, the flow time and the wall time.
+-- Runs until the flow stops (or t_end); prints the heights at I-IV, the flow time and the wall time.
 --   sccflow scripts/cases/lbox_spmp.lua --set series=2 --set spacing=0.01
 local scc = require "scc"
 local lbox = require "lib.lbox"
@@ -8,7 +8,10 @@ local lbox = require "lib.lbox"
 local series = scc.param("series", 1)            -- 1: crushed stone, 2: LCA
 local spacing = scc.param("spacing", 0.02)        -- m (the paper: 0.01; 0.02 runs in minutes)
 local t_end = scc.param("t_end", 30)              -- s, upper bound; the run stops at rest
-local rest = scc.param("rest_energy", 2e-6)       -- J/kg, mean 0.5|u|^2 below which the flow has stopped
+-- The flow has stopped when, over the last `rest_window` seconds, the front and every height at
+-- I-IV move at less than rest_speed (least-squares rates; docs/lbox.md, "when the flow has stopped").
+local rest_speed = scc.param("rest_speed", 1e-3)  -- m/s
+local rest_window = scc.param("rest_window", 2)   -- s
 local out = scc.param("output", scc.output_dir("lbox_spmp_" .. series .. ".h5"))
 
 -- Table 4 (VGM, slip, restraint) and Table 2 (density) of the series.
@@ -27,13 +30,15 @@ local scene, info = lbox.build(material, {
   spacing = spacing,
   wall_slip = { tau_sy = c.tau_sy, eta_s = c.eta_s },
   restraint = { a = c.a, b = c.b, gamma_f = c.gamma_f },
-  scene = { dt_max = scc.param("dt_max", 2e-3), courant = 0.2 },
+  scene = { dt_max = scc.param("dt_max", 2e-3), courant = 0.2, threads = scc.param("threads", 0) },
 })
 print(string.format("L-box SPMP, concrete No. %d: %d particles of %.0f mm, %s", series, info.fluid,
                     spacing * 1000, tostring(scene)))
 
+local watch = lbox.rest_watch(scene, info, { speed = rest_speed, window = rest_window,
+                                             after = info.options.gate_time })
 local result = scene:run{
-  t_end = t_end, stop = "rest", rest_energy = rest, rest_min_time = info.options.gate_time + 0.5,
+  t_end = t_end, on_step = watch.on_step,
   output = out, every = 0.25, case_name = "lbox_spmp_" .. series,
   probes = { every = 0.1, csv = scc.output_dir("lbox_spmp_" .. series .. "_heights.csv"),
              columns = {
@@ -43,14 +48,24 @@ local result = scene:run{
                { "h_IV", function(s) return lbox.heights(s, info)[4] end },
                { "front", function(s) return s:flow_front{ axis = "x", sign = 1 } end },
                { "kinetic_energy", function(s) return s:kinetic_energy() end },
+               { "yielded", function(s) return lbox.flow_state(s).yielded end },
+               { "max_speed", function(s) return lbox.flow_state(s).max_speed end },
              } },
 }
 local h = lbox.heights(scene, info)
-print(string.format("stopped (%s) at t = %.2f s after %d steps; wall time %.1f s", result.stop_reason,
-                    result.time, result.steps, result.wall_time))
+if watch.rest_since then
+  print(string.format("flow stopped at t = %.2f s (front and heights below %.3g m/s over %.3g s); run ended at %.2f s",
+                      watch.rest_since, rest_speed, rest_window, result.time))
+else
+  local r = watch.rates
+  for k = 1, 5 do r[k] = r[k] or 0 / 0 end  -- nan: the run ended before a full window
+  print(string.format("flow NOT stopped by t_end = %.2f s: rates over the last %.3g s [mm/s] I %.2f II %.2f III %.2f IV %.2f front %.2f",
+                      result.time, rest_window, r[1] * 1000, r[2] * 1000, r[3] * 1000, r[4] * 1000, r[5] * 1000))
+end
+print(string.format("%d steps; wall time %.1f s", result.steps, result.wall_time))
 print(string.format("heights [mm]  I %.1f  II %.1f  III %.1f  IV %.1f", h[1] * 1000, h[2] * 1000, h[3] * 1000, h[4] * 1000))
 for _, z in ipairs(lbox.zones(scene, info)) do
   print(string.format("zone %s: height %.1f mm, particles upper %d lower %d", z.name, z.height * 1000, z.upper, z.lower))
 end
 print("run written to " .. tostring(result.output) .. " (open the .xmf beside it in ParaView)")
-return { heights = h, result = result }
+return { heights = h, result = result, flow_time = watch.rest_since }

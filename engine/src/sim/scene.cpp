@@ -110,6 +110,8 @@ int Scene::add_wall(const WallDef& w, const BoundaryParticles& bp) {
   if (wall_id(w.name) >= 0) throw ConfigError("wall.name: '" + w.name + "' is already defined");
   if (!(w.slip_viscosity >= 0)) throw ConfigError(expected("slip.eta_s", ">= 0", w.slip_viscosity));
   if (!(w.slip_yield >= 0)) throw ConfigError(expected("slip.tau_sy", ">= 0", w.slip_yield));
+  if (!(w.contact >= 0 && w.contact <= 2 * impl_->def.spacing))
+    throw ConfigError(expected("wall '" + w.name + "': contact distance", "in [0, 2 l0]", w.contact));
   const std::size_t n = bp.position.size();
   if (bp.normal.size() != n || bp.layer.size() != n)
     throw ConfigError("wall '" + w.name + "': position, normal and layer arrays differ in length");

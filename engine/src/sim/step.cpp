@@ -305,7 +305,10 @@ int Scene::Impl::collision_guard(double dt, std::vector<Vec3>& pos, std::vector<
     for (auto j : nbr.of(i)) {
       const Vec3 r = domain.delta(pos[i], pos[j]);
       const double d = r.norm();
-      if (d >= dc || d == 0) continue;
+      double dcj = dc;
+      if (p.kind[j] != ParticleKind::fluid && walls[p.wall[j]].def.contact > 0)
+        dcj = def.collision_distance * walls[p.wall[j]].def.contact;
+      if (d >= dcj || d == 0) continue;
       const Vec3 en = r / d;
       const Vec3 uj = p.kind[j] == ParticleKind::fluid ? vel[j] : p.velocity[j];
       const double vn = (vel[i] - uj).dot(en);

@@ -132,3 +132,64 @@ TEST_CASE("hydrostatic pressure in a settled 2D tank is close to rho g depth") {
   const double expected_p = 1000 * 9.81 * (H - 0.105);
   CHECK(std::abs(st.mean - expected_p) / expected_p < 0.03);
 }
+
+// docs/stability.md, no_flow: the density term of the PPE source used to pull the rows next to the
+// free surface outwards every step (0.05 l0 in 0.2 s here, growing without end).
+TEST_CASE("a block whose yield stress forbids flow stays in place") {
+  SceneDef d;
+  d.dim = 2;
+  d.spacing = 0.005;
+  d.gravity = Vec3(0, -9.81, 0);
+  d.threads = 1;
+  Scene s(d);
+  const auto t = make_tank(0, 0, 60, 40, d.spacing);
+  WallDef wd;
+  wd.name = "tank";
+  s.add_wall(wd, t.walls);
+  std::vector<Vec3> block;
+  for (int i = 20; i < 40; ++i)
+    for (int j = 0; j < 20; ++j) block.emplace_back((i + 0.5) * d.spacing, (j + 0.5) * d.spacing, 0.0);
+  const int m = s.add_material(MaterialDef{"stiff", 2300, rheology::Bingham{1e5, 50.0, 5e6}});
+  s.add_fluid(m, block);
+  s.initialize();
+  const std::vector<Vec3> x0 = s.particles().position;
+  while (s.time() < 0.2) s.step();
+  double moved = 0;
+  for (std::size_t i = 0; i < x0.size(); ++i)
+    if (s.particles().kind[i] == ParticleKind::fluid) moved = std::max(moved, (s.particles().position[i] - x0[i]).norm());
+  CHECK(moved < 0.01 * d.spacing);
+}
+
+// Fluid touches a thin bar (one line of particles on its axis) at R + l0/2 from its particles, not
+// at l0: the collision guard must act at collision_distance times that.
+TEST_CASE("the collision guard measures thin bars by their contact distance") {
+  auto run = [](double contact) {
+    SceneDef d;
+    d.dim = 2;
+    d.spacing = 0.01;
+    d.gravity = Vec3(0, 0, 0);
+    d.threads = 1;
+    d.dt_max = 1e-3;
+    Scene s(d);
+    const auto t = make_tank(0, 0, 60, 40, d.spacing);  // walls far away keep the fluid "inside"
+    WallDef tank;
+    tank.name = "tank";
+    s.add_wall(tank, t.walls);
+    BoundaryParticles bar;
+    bar.position.emplace_back(0.3, 0.2, 0.0);
+    bar.normal.emplace_back(0.0, 1.0, 0.0);
+    bar.layer.push_back(1);
+    WallDef wd;
+    wd.name = "bar";
+    wd.surface_guard = false;
+    wd.contact = contact;
+    s.add_wall(wd, bar);
+    const int m = s.add_material(MaterialDef{"f", 1000, rheology::Newtonian{1e-3}});
+    // 0.7 l0 from the bar, approaching it: inside 0.8 l0, outside 0.8 (R + l0/2) for R = 0.3 l0.
+    const std::vector<Vec3> x{Vec3(0.307, 0.2, 0)};
+    s.add_fluid(m, x, Vec3(-0.1, 0, 0));
+    return s.step().collisions;
+  };
+  CHECK(run(0.0) == 1);
+  CHECK(run(0.008) == 0);
+}

@@ -67,9 +67,13 @@ struct WallDef {
   // part in anything (density, pressure, viscosity). Empty box (lo == hi) = none.
   Aabb hidden_region;
   // Keep fluid at least 0.3 l0 above the wall surface, measured along the wall particles' normals
-  // (fluid can slip between the wall particles of a lattice, through the gaps the 0.5 l0 collision
-  // guard leaves open). Off for bars: a bar one particle thick has no meaningful normal.
+  // (fluid can slip between the wall particles of a lattice, through gaps the collision guard
+  // leaves open). Off for bars: a bar one particle thick has no meaningful normal.
   bool surface_guard = true;
+  // Distance (m) from this wall's particles at which fluid touching the wall sits; 0 means l0 (a
+  // lattice wall). A bar thinner than l0, sampled as one line on its axis, has R + l0/2. The
+  // collision guard acts at collision_distance times it.
+  double contact = 0;
 };
 
 // Boundary particles as produced by the geometry library: one entry per particle.
