@@ -520,26 +520,29 @@ struct FillArgs {
   std::vector<Vec3> points;
 };
 
-// scene:fill(region, material, {formwork =, velocity =, exclude = {solids}, bars = bars}) -> count
-int scene_fill(lua_State* L) {
-  const char* fname = "scene:fill";
+// The lattice points of a fill: region at index 2, options at oi (formwork, exclude, bars; and
+// velocity when `add`). Adds them as fluid of the material at index 3 when `add`, else returns
+// them as a flat array {x1, y1, (z1,) x2, ...}.
+int fill_points(lua_State* L, const char* fname, bool add) {
   SceneBox& box = check_scene(L, fname);
   check_idle(L, box, fname);
-  opt_table(L, 4);
-  check_def_table(L, 4, fname, {"formwork", "velocity", "exclude", "bars"});
+  const int oi = add ? 4 : 3;
+  opt_table(L, oi);
+  if (add) check_def_table(L, oi, fname, {"formwork", "velocity", "exclude", "bars"});
+  else check_def_table(L, oi, fname, {"formwork", "exclude", "bars"});
   FillArgs& a = scratch<FillArgs>(L);
   if (!is_solid(L, 2)) type_error(L, fname, "region", "a solid (scc.geometry)", 2);
   a.region = check_solid(L, 2, fname);
-  int material = material_arg(L, box, 3, fname);
-  Vec3 velocity = get_vec3(L, 4, fname, "velocity", Vec3::Zero());
-  if (lua_getfield(L, 4, "formwork") != LUA_TNIL) {
+  int material = add ? material_arg(L, box, 3, fname) : -1;
+  Vec3 velocity = add ? get_vec3(L, oi, fname, "velocity", Vec3::Zero()) : Vec3::Zero();
+  if (lua_getfield(L, oi, "formwork") != LUA_TNIL) {
     int f = lua_gettop(L);
     if (!is_formwork(L, f) && !is_solid(L, f))
       type_error(L, fname, "formwork", "a formwork or a solid (scc.geometry)", f);
     a.formwork = check_formwork(L, f, fname);
   }
   lua_pop(L, 1);
-  if (lua_getfield(L, 4, "exclude") != LUA_TNIL) {
+  if (lua_getfield(L, oi, "exclude") != LUA_TNIL) {
     int e = lua_gettop(L);
     if (is_solid(L, e)) {
       a.exclude.push_back(check_solid(L, e, fname));
@@ -555,7 +558,7 @@ int scene_fill(lua_State* L) {
     }
   }
   lua_pop(L, 1);
-  if (lua_getfield(L, 4, "bars") != LUA_TNIL) a.bars = check_bars(L, lua_gettop(L), fname);
+  if (lua_getfield(L, oi, "bars") != LUA_TNIL) a.bars = check_bars(L, lua_gettop(L), fname);
   lua_pop(L, 1);
   geometry::Lattice lat = lattice_of(box);
   protect(L, fname, [&] {
@@ -568,11 +571,67 @@ int scene_fill(lua_State* L) {
                         a.region->describe() + " (size " + format_vec(size) +
                         " m) inside the formwork; lengths are in metres");
     }
-    box.scene->add_fluid(material, a.points, velocity);
+    if (add) box.scene->add_fluid(material, a.points, velocity);
   });
-  lua_pushinteger(L, static_cast<lua_Integer>(a.points.size()));
+  if (add) {
+    lua_pushinteger(L, static_cast<lua_Integer>(a.points.size()));
+  } else {
+    const int dim = dim_of(box);
+    lua_createtable(L, static_cast<int>(a.points.size()) * dim, 0);
+    lua_Integer k = 0;
+    for (const auto& x : a.points)
+      for (int c = 0; c < dim; ++c) {
+        lua_pushnumber(L, x[c]);
+        lua_rawseti(L, -2, ++k);
+      }
+  }
   a = FillArgs{};
   return 1;
+}
+
+// scene:fill(region, material, {formwork =, velocity =, exclude =, bars =}) -> count
+int scene_fill(lua_State* L) { return fill_points(L, "scene:fill", true); }
+// scene:lattice_points(region, {formwork =, exclude =, bars =}) -> {x1, y1, (z1,) x2, ...}: the
+// points scene:fill would fill, not added (to split them between mortar and CA particles in Lua).
+int scene_lattice_points(lua_State* L) { return fill_points(L, "scene:lattice_points", false); }
+
+// Positions at stack index idx: {{x,y,z}, ...} or the flat {x1,y1,z1, x2,...}, into pts.
+void read_positions(lua_State* L, int idx, const char* fname, SceneBox& box, std::vector<Vec3>& pts) {
+  if (!lua_istable(L, idx)) type_error(L, fname, "positions", "a table of positions", idx);
+  int dim = dim_of(box);
+  lua_Integer n = luaL_len(L, idx);
+  if (n <= 0) return;
+  lua_geti(L, idx, 1);
+  bool flat = lua_type(L, -1) == LUA_TNUMBER;
+  lua_pop(L, 1);
+  if (flat) {
+    if (n % dim != 0) {
+      char got[96];
+      std::snprintf(got, sizeof got, "%lld numbers", static_cast<long long>(n));
+      field_error(L, fname, "positions", dim == 3 ? "a flat array of 3 n numbers" : "a flat array of 2 n numbers",
+                  got);
+    }
+    pts.resize(static_cast<std::size_t>(n / dim), Vec3::Zero());
+    for (lua_Integer i = 0; i < n; ++i) {
+      lua_geti(L, idx, i + 1);
+      if (lua_type(L, -1) != LUA_TNUMBER) {
+        char key[64];
+        std::snprintf(key, sizeof key, "positions[%lld]", static_cast<long long>(i + 1));
+        type_error(L, fname, key, "a number", -1);
+      }
+      pts[static_cast<std::size_t>(i / dim)][static_cast<int>(i % dim)] = lua_tonumber(L, -1);
+      lua_pop(L, 1);
+    }
+  } else {
+    pts.reserve(static_cast<std::size_t>(n));
+    for (lua_Integer i = 1; i <= n; ++i) {
+      lua_geti(L, idx, i);
+      char key[64];
+      std::snprintf(key, sizeof key, "positions[%lld]", static_cast<long long>(i));
+      pts.push_back(to_vec3(L, -1, fname, key));
+      lua_pop(L, 1);
+    }
+  }
 }
 
 // scene:add_particles(material, {{x,y,z}, ...} or {x1,y1,z1, x2,...}, {velocity =}) -> count
@@ -586,44 +645,57 @@ int scene_add_particles(lua_State* L) {
   check_def_table(L, 4, fname, {"velocity"});
   Vec3 velocity = get_vec3(L, 4, fname, "velocity", Vec3::Zero());
   auto& pts = scratch<std::vector<Vec3>>(L);
-  int dim = dim_of(box);
-  lua_Integer n = luaL_len(L, 3);
-  if (n > 0) {
-    lua_geti(L, 3, 1);
-    bool flat = lua_type(L, -1) == LUA_TNUMBER;
-    lua_pop(L, 1);
-    if (flat) {
-      if (n % dim != 0) {
-        char got[96];
-        std::snprintf(got, sizeof got, "%lld numbers", static_cast<long long>(n));
-        field_error(L, fname, "positions", dim == 3 ? "a flat array of 3 n numbers" : "a flat array of 2 n numbers",
-                    got);
-      }
-      pts.resize(static_cast<std::size_t>(n / dim), Vec3::Zero());
-      for (lua_Integer i = 0; i < n; ++i) {
-        lua_geti(L, 3, i + 1);
-        if (lua_type(L, -1) != LUA_TNUMBER) {
-          char key[64];
-          std::snprintf(key, sizeof key, "positions[%lld]", static_cast<long long>(i + 1));
-          type_error(L, fname, key, "a number", -1);
-        }
-        pts[static_cast<std::size_t>(i / dim)][static_cast<int>(i % dim)] = lua_tonumber(L, -1);
-        lua_pop(L, 1);
-      }
-    } else {
-      pts.reserve(static_cast<std::size_t>(n));
-      for (lua_Integer i = 1; i <= n; ++i) {
-        lua_geti(L, 3, i);
-        char key[64];
-        std::snprintf(key, sizeof key, "positions[%lld]", static_cast<long long>(i));
-        pts.push_back(to_vec3(L, -1, fname, key));
-        lua_pop(L, 1);
-      }
-    }
-  }
+  read_positions(L, 3, fname, box, pts);
   protect(L, fname, [&] { box.scene->add_fluid(material, pts, velocity); });
   lua_pushinteger(L, static_cast<lua_Integer>(pts.size()));
   pts = std::vector<Vec3>{};
+  return 1;
+}
+
+// scene:add_body(material, positions, {velocity =}) -> body number (1, 2, ...): the particles move
+// as one rigid cluster (a coarse-aggregate particle; PMS, engine/src/sim/bodies.cpp).
+int scene_add_body(lua_State* L) {
+  const char* fname = "scene:add_body";
+  SceneBox& box = check_scene(L, fname);
+  check_idle(L, box, fname);
+  int material = material_arg(L, box, 2, fname);
+  if (!lua_istable(L, 3)) type_error(L, fname, "positions", "a table of positions", 3);
+  opt_table(L, 4);
+  check_def_table(L, 4, fname, {"velocity"});
+  Vec3 velocity = get_vec3(L, 4, fname, "velocity", Vec3::Zero());
+  auto& pts = scratch<std::vector<Vec3>>(L);
+  read_positions(L, 3, fname, box, pts);
+  int id = protect(L, fname, [&] { return box.scene->add_body(material, pts, velocity); });
+  pts = std::vector<Vec3>{};
+  lua_pushinteger(L, id + 1);
+  return 1;
+}
+
+// scene:body(k) -> {centre =, velocity =, angular_velocity =}; scene:bodies() -> count
+int scene_body(lua_State* L) {
+  const char* fname = "scene:body";
+  SceneBox& box = check_scene(L, fname);
+  const lua_Integer k = luaL_checkinteger(L, 2);
+  const int dim = dim_of(box);
+  Vec3 c, v, w;
+  protect(L, fname, [&] {
+    c = box.scene->body_centre(static_cast<int>(k - 1));
+    v = box.scene->body_velocity(static_cast<int>(k - 1));
+    w = box.scene->body_angular_velocity(static_cast<int>(k - 1));
+  });
+  lua_createtable(L, 0, 3);
+  push_vec3(L, c, dim);
+  lua_setfield(L, -2, "centre");
+  push_vec3(L, v, dim);
+  lua_setfield(L, -2, "velocity");
+  push_vec3(L, w, 3);
+  lua_setfield(L, -2, "angular_velocity");
+  return 1;
+}
+
+int scene_bodies(lua_State* L) {
+  SceneBox& box = check_scene(L, "scene:bodies");
+  lua_pushinteger(L, box.scene->body_count());
   return 1;
 }
 
@@ -1060,6 +1132,7 @@ int scene_field(lua_State* L) {
   else if (is("material")) { kind = i32; jf = &p.material; }
   else if (is("wall")) { kind = i32; jf = &p.wall; }
   else if (is("kind")) { kind = derived; derived_axis = 7; }
+  else if (is("body")) { kind = derived; derived_axis = 8; }
   else if (is("vx")) { kind = derived; derived_axis = 0; }
   else if (is("vy")) { kind = derived; derived_axis = 1; }
   else if (is("vz")) { kind = derived; derived_axis = 2; }
@@ -1070,8 +1143,8 @@ int scene_field(lua_State* L) {
   else {
     value_error(L, fname, "name",
                "one of position, velocity, normal, pressure, density, number_density, viscosity, shear_rate, "
-               "shear_strain, preyield_viscosity, surface, branch, material, wall, kind, vx, vy, vz, speed, "
-               "x, y, z",
+               "shear_strain, preyield_viscosity, surface, branch, material, wall, kind, body, vx, vy, vz, "
+               "speed, x, y, z",
                2);
   }
   lua_createtable(L, static_cast<int>(fluid_only ? 0 : n), 0);
@@ -1087,7 +1160,8 @@ int scene_field(lua_State* L) {
         if (derived_axis <= 2) lua_pushnumber(L, p.velocity[i][derived_axis]);
         else if (derived_axis == 3) lua_pushnumber(L, p.velocity[i].norm());
         else if (derived_axis <= 6) lua_pushnumber(L, p.position[i][derived_axis - 4]);
-        else lua_pushinteger(L, static_cast<int>(p.kind[i]));
+        else if (derived_axis == 7) lua_pushinteger(L, static_cast<int>(p.kind[i]));
+        else lua_pushinteger(L, p.body[i] + 1);  // body number, 0 for none
         break;
     }
     lua_rawseti(L, -2, ++out);
@@ -1139,6 +1213,10 @@ const luaL_Reg kSceneMethods[] = {
     {"moving_wall", scene_moving_wall},
     {"fill", scene_fill},
     {"add_particles", scene_add_particles},
+    {"add_body", scene_add_body},
+    {"lattice_points", scene_lattice_points},
+    {"body", scene_body},
+    {"bodies", scene_bodies},
     {"initialize", scene_initialize},
     {"step", scene_step},
     {"run", scene_run},

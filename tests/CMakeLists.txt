@@ -31,12 +31,13 @@ foreach(script ${SCC_LUA_TESTS})
   set_tests_properties(lua.${name} PROPERTIES LABELS lua ENVIRONMENT "${SCC_LUA_ENV}")
 endforeach()
 
-# Every case in scripts/cases/ runs a few steps, so a case can never rot.
+# Every case in scripts/cases/ runs a few steps, so a case can never rot. Each writes to its own
+# directory: default.lua and lbox_spmp.lua write the same file names and may run at once.
 file(GLOB SCC_CASES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/cases/*.lua)
 foreach(script ${SCC_CASES})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME case.${name}
-           COMMAND sccflow ${script} --max-steps 5 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/case_out
+           COMMAND sccflow ${script} --max-steps 5 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/case_out/${name}
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(case.${name} PROPERTIES LABELS case ENVIRONMENT "${SCC_LUA_ENV}")
 endforeach()

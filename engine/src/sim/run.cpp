@@ -42,6 +42,12 @@ void write_frame(io::RunWriter& w, const Scene& scene, bool rheology) {
   f.extra.push_back({"surface", surface});
   f.extra.push_back({"number_density", p.number_density});
   f.extra.push_back({"viscosity", p.viscosity});
+  std::vector<double> body;
+  if (scene.body_count() > 0) {
+    body.resize(n);
+    for (std::size_t i = 0; i < n; ++i) body[i] = p.body[i] + 1;  // body number, 0 for none
+    f.extra.push_back({"body", body});
+  }
   if (rheology) {
     f.extra.push_back({"shear_rate", p.shear_rate});
     f.extra.push_back({"shear_strain", p.shear_strain});

@@ -19,6 +19,7 @@ void Particles::resize(std::size_t n) {
   material.resize(n, -1);
   wall.resize(n, -1);
   normal.resize(n, Vec3::Zero());
+  body.resize(n, -1);
   layer.resize(n, 0);
   density.resize(n, 0.0);
   number_density.resize(n, 0.0);
@@ -269,6 +270,7 @@ void Scene::initialize() {
                         " at " + format_vec(p.position[j]) + " (closer than 0.5 l0); " +
                         std::to_string(close.pairs()) + " overlapping pairs in all");
     }
+  s.init_bodies();
   s.u_star.resize(p.size());
   s.r_star.resize(p.size());
   s.initialized = true;

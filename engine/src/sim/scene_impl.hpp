@@ -21,12 +21,26 @@ struct WallState {
   Vec3 velocity{0, 0, 0};            // current velocity (uniform over the wall)
 };
 
+// A rigid cluster of fluid particles (a coarse-aggregate particle of DPMP / SI/DPMP): the
+// passively moving solid (PMS) of Koshizuka et al. (1998), as used by Xu and Li (2021).
+struct RigidBody {
+  std::vector<std::int32_t> members;  // particle indices
+  std::vector<Vec3> local;            // member offsets from the centre in the body frame, m
+  std::vector<double> mass;           // member masses rho_i l0^d
+  Vec3 centre{0, 0, 0};               // centre of mass, m
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  Vec3 velocity{0, 0, 0}, omega{0, 0, 0};
+  double total_mass = 0;
+  Mat3 inertia_local = Mat3::Zero();  // about the centre, body frame (members as cubes of side l0)
+};
+
 struct Scene::Impl {
   SceneDef def;
   Particles p;
   std::vector<MaterialDef> materials;
   std::vector<WallState> walls;
   std::vector<RebarRestraintDef> restraints;
+  std::vector<RigidBody> bodies;
   mps::Domain domain;
   mps::LatticeConstants lc;
   mps::NeighbourList nbr;
@@ -101,6 +115,9 @@ struct Scene::Impl {
   Vec3 pressure_gradient(std::size_t i, const std::vector<Vec3>& pos, const std::vector<double>& pr,
                          bool repulsive = true) const;
   void check_state() const;
+  void init_bodies();            // centres, offsets and inertia from the initial positions
+  void init_body(RigidBody& b);
+  void move_bodies(double dt);   // PMS: rigid motion from the members' momentum
 };
 
 }  // namespace scc

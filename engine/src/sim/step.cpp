@@ -604,6 +604,7 @@ StepReport Scene::step() {
   // Again after the pressure correction, which can push a particle through a wall in one step.
   rep.collisions += s.collision_guard(dt, s.p.position, s.p.velocity);
   rep.collisions += s.surface_guard();
+  if (!s.bodies.empty()) s.move_bodies(dt);  // PMS: rigid clusters (CA particles) move as one
   if (s.need_strain) {
     for (long i = 0; i < n; ++i)
       if (s.p.kind[i] == ParticleKind::fluid && s.p.branch[i] == static_cast<std::int8_t>(rheology::Branch::yielded))

@@ -193,3 +193,81 @@ TEST_CASE("the collision guard measures thin bars by their contact distance") {
   CHECK(run(0.0) == 1);
   CHECK(run(0.008) == 0);
 }
+
+// PMS rigid clusters (engine/src/sim/bodies.cpp).
+namespace {
+std::unique_ptr<Scene> body_scene(double rho_body, Vec3 velocity, Vec3 gravity) {
+  SceneDef d;
+  d.dim = 2;
+  d.spacing = 0.01;
+  d.gravity = gravity;
+  d.threads = 1;
+  auto s = std::make_unique<Scene>(d);
+  const auto t = make_tank(0, 0, 30, 40, d.spacing);
+  WallDef wd;
+  wd.name = "tank";
+  s->add_wall(wd, t.walls);
+  const int mortar = s->add_material(MaterialDef{"mortar", 2150, rheology::Newtonian{20.0}});
+  const int ca = s->add_material(MaterialDef{"ca", rho_body, rheology::Newtonian{20.0}});
+  // An L-shaped aggregate of four particles in the middle of a 30 x 30 bath.
+  const std::vector<Vec3> shape{Vec3(0.145, 0.155, 0), Vec3(0.155, 0.155, 0), Vec3(0.165, 0.155, 0), Vec3(0.145, 0.165, 0)};
+  std::vector<Vec3> bath;
+  for (int i = 0; i < 30; ++i)
+    for (int j = 0; j < 30; ++j) {
+      const Vec3 x((i + 0.5) * d.spacing, (j + 0.5) * d.spacing, 0);
+      bool taken = false;
+      for (const auto& y : shape) taken = taken || (x - y).norm() < 1e-9;
+      if (!taken) bath.push_back(x);
+    }
+  s->add_fluid(mortar, bath);
+  s->add_body(ca, shape, velocity);
+  return s;
+}
+std::vector<Vec3> members(const Scene& s) {
+  std::vector<Vec3> out;
+  const Particles& p = s.particles();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.body[i] == 0) out.push_back(p.position[i]);
+  return out;
+}
+}  // namespace
+
+TEST_CASE("a rigid body keeps its shape and moves as one") {
+  auto s = body_scene(2720, Vec3(0.05, 0, 0), Vec3(0, -9.81, 0));
+  REQUIRE(s->body_count() == 1);
+  s->initialize();
+  const auto x0 = members(*s);
+  const Vec3 c0 = s->body_centre(0);
+  for (int k = 0; k < 60; ++k) s->step();
+  const auto x1 = members(*s);
+  double worst = 0;
+  for (std::size_t a = 0; a < x0.size(); ++a)
+    for (std::size_t b = a + 1; b < x0.size(); ++b)
+      worst = std::max(worst, std::abs((x1[a] - x1[b]).norm() - (x0[a] - x0[b]).norm()));
+  CHECK(worst < 1e-12);
+  // Member velocities are the rigid motion of the body.
+  const Particles& p = s->particles();
+  const Vec3 c = s->body_centre(0), v = s->body_velocity(0), w = s->body_angular_velocity(0);
+  double off = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.body[i] == 0) off = std::max(off, (p.velocity[i] - v - w.cross(p.position[i] - c)).norm());
+  CHECK(off < 1e-12);
+  // Heavier than the mortar (2720 against 2150 kg/m^3): it sinks; the push to the right is damped.
+  CHECK(c.y() < c0.y() - 1e-4);
+  CHECK(c.x() > c0.x());
+}
+
+TEST_CASE("a body as dense as its bath sinks far less than a heavy one") {
+  auto heavy = body_scene(2720, Vec3::Zero(), Vec3(0, -9.81, 0));
+  auto neutral = body_scene(2150, Vec3::Zero(), Vec3(0, -9.81, 0));
+  heavy->initialize();
+  neutral->initialize();
+  const double y0 = heavy->body_centre(0).y();
+  for (int k = 0; k < 100; ++k) {
+    heavy->step();
+    neutral->step();
+  }
+  const double sink_heavy = y0 - heavy->body_centre(0).y();
+  const double sink_neutral = std::abs(y0 - neutral->body_centre(0).y());
+  CHECK(sink_heavy > 5 * sink_neutral);
+}

@@ -1,6 +1,7 @@
 #pragma once
 // Basic types shared by every part of sccflow.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 
 namespace scc {

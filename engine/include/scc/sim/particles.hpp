@@ -22,6 +22,7 @@ struct Particles {
   std::vector<std::int32_t> material;  // fluid: material id; boundary: -1
   std::vector<std::int32_t> wall;      // boundary: wall id; fluid: -1
   std::vector<Vec3> normal;            // boundary: unit normal into the fluid; fluid: 0
+  std::vector<std::int32_t> body;      // fluid in a rigid body (a CA particle): body id; else -1
   std::vector<std::int8_t> layer;      // boundary: 1 = wall, 2.. = dummy (depth (layer - 1/2) l0); fluid: 0
   std::vector<double> density;         // kg/m^3 (boundary: 0, unused)
   std::vector<double> number_density;  // n_i with re_density, updated each step

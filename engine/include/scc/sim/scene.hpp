@@ -162,6 +162,17 @@ class Scene {
   // Adds fluid particles of a material with an initial velocity. Throws ConfigError if a position
   // is not finite, or if it lies closer than 0.5 l0 to an existing particle (overlap).
   void add_fluid(int material, std::span<const Vec3> positions, const Vec3& velocity = Vec3::Zero());
+  // Adds fluid particles of a material bound into one rigid body (a coarse-aggregate particle of
+  // DPMP / SI/DPMP: a cluster of elementary particles). In every operator they are fluid particles
+  // of their material; after each step the body takes their total momentum and angular momentum
+  // and moves them rigidly (passively moving solid, PMS). Returns the body id. The same checks as
+  // add_fluid.
+  int add_body(int material, std::span<const Vec3> positions, const Vec3& velocity = Vec3::Zero());
+  long body_count() const;
+  // Centre of mass (m) and velocity (m/s) of a body.
+  Vec3 body_centre(int body) const;
+  Vec3 body_velocity(int body) const;
+  Vec3 body_angular_velocity(int body) const;
 
   // Makes the scene ready: n0 and lambda from an ideal lattice, neighbour structure, fields.
   // Called by step() and run() on first use; throws ConfigError on an empty scene.
