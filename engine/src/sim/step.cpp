@@ -216,7 +216,7 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
 #pragma omp parallel for schedule(static)
     for (long r = 0; r < m; ++r) {
       const auto i = rows[r];
-      Vec3 g = pressure_gradient(i, p.position, p_pos);
+      Vec3 g = pressure_gradient(i, p.position, p_pos, p.body[i] < 0);
       const double cap = 2.0 * p.density[i] * accel.norm();
       if (g.norm() > cap) g *= cap > 0 ? cap / g.norm() : 0.0;  // no body force: no predictor
       grad_old[i] = g;
@@ -508,7 +508,10 @@ void Scene::Impl::correct(double dt) {
 #pragma omp parallel for schedule(static)
   for (long i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
-    Vec3 g = pressure_gradient(i, r_star, p.pressure);
+    // Members of a rigid body take the consistent gradient (p_hat = p_i): they cannot cluster, and
+    // the repulsive p_hat_min form would add a spurious stiffness of order rho g l0 that holds a
+    // heavy aggregate up (docs/validation.md, settling).
+    Vec3 g = pressure_gradient(i, r_star, p.pressure, p.body[i] < 0);
     // Pressure predictor: u* already holds -(dt/rho) grad p^n; replace it by the new gradient.
     if (incremental) g -= grad_old[i];
     Vec3 u = u_star[i] - (dt / p.density[i]) * g;
