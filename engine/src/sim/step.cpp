@@ -489,17 +489,54 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
   for (std::size_t i = 0; i < n; ++i) p.pressure[i] = unknown[i] >= 0 ? X(unknown[i], 0) : 0.0;
 }
 
-// u = u* - (dt / rho_i) grad p, with the minimum neighbour pressure p_hat_i in the gradient
-// (repulsive pairs only, which keeps particles from clustering); r = r* + dt (u - u*).
+// u = u* - (dt / rho_i) grad p; r = r* + dt (u - u*). The gradient (docs/method.md, step 9):
+// where particle i is not next to the free surface and its neighbourhood is well spread, the
+// first-order consistent gradient G = M^-1 (d/n0) sum (p_j - p_i) r_ij w_ij / r_ij^2, with the
+// moment matrix M = (d/n0) sum r_ij r_ij^T w_ij / r_ij^2 (exact for any linear field, so the
+// hydrostatic pressure exerts no force on a disordered particle arrangement), plus, if `repulsive`,
+// the anti-clustering term -q (d/n0) sum r_ij w_ij / r_ij^2 with q = min_j (p_j - p_i - G.r_ij) <= 0,
+// the largest drop of the pressure below its linear fit (zero for a linear field). Elsewhere the
+// MPS gradient with p_hat_i = min of the neighbourhood pressure (repulsive) or p_i.
 Vec3 Scene::Impl::pressure_gradient(std::size_t i, const std::vector<Vec3>& pos, const std::vector<double>& pr,
                                      bool repulsive) const {
   const double re = def.re_density * def.spacing;
+  const double c = def.dim / lc.n0_density;
   auto take = [&](std::int32_t j) { return p.kind[j] != ParticleKind::dummy && active[j]; };
+  bool near_surface = p.surface[i] != 0;
+  Mat3 M = Mat3::Zero();
+  Vec3 b = Vec3::Zero(), s = Vec3::Zero();
   double pmin = pr[i];
-  if (repulsive)
-    for (auto j : nbr.of(i))
-      if (take(j) && weight(domain.delta(pos[i], pos[j]).norm(), re) > 0) pmin = std::min(pmin, pr[j]);
-  return mps::gradient(i, pos, pr, pmin, nbr.of(i), re, lc.n0_density, def.dim, domain, take);
+  for (auto j : nbr.of(i)) {
+    if (!take(j)) continue;
+    const Vec3 r = domain.delta(pos[i], pos[j]);
+    const double d2 = r.squaredNorm();
+    const double w = weight(std::sqrt(d2), re);
+    if (w == 0) continue;
+    near_surface = near_surface || (p.kind[j] == ParticleKind::fluid && p.surface[j]);
+    M += (w / d2) * r * r.transpose();
+    b += (w / d2) * (pr[j] - pr[i]) * r;
+    s += (w / d2) * r;
+    pmin = std::min(pmin, pr[j]);
+  }
+  M *= c;
+  if (def.dim == 2) M(2, 2) = 1;
+  // Well spread: det M at least a tenth of an ideal lattice's (M = I there).
+  if (!near_surface && std::abs(M.determinant()) > 0.1) {
+    Vec3 G = M.inverse() * (c * b);
+    if (def.dim == 2) G.z() = 0;
+    if (!repulsive) return G;
+    double q = 0;
+    for (auto j : nbr.of(i)) {
+      if (!take(j)) continue;
+      const Vec3 r = domain.delta(pos[i], pos[j]);
+      if (weight(r.norm(), re) > 0) q = std::min(q, pr[j] - pr[i] - G.dot(r));
+    }
+    Vec3 g = G - q * c * s;
+    if (def.dim == 2) g.z() = 0;
+    return g;
+  }
+  const double phat = repulsive ? pmin : pr[i];
+  return c * (b + (pr[i] - phat) * s);
 }
 
 void Scene::Impl::correct(double dt) {
@@ -508,9 +545,7 @@ void Scene::Impl::correct(double dt) {
 #pragma omp parallel for schedule(static)
   for (long i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
-    // Members of a rigid body take the consistent gradient (p_hat = p_i): they cannot cluster, and
-    // the repulsive p_hat_min form would add a spurious stiffness of order rho g l0 that holds a
-    // heavy aggregate up (docs/validation.md, settling).
+    // Members of a rigid body need no anti-clustering term: they cannot cluster.
     Vec3 g = pressure_gradient(i, r_star, p.pressure, p.body[i] < 0);
     // Pressure predictor: u* already holds -(dt/rho) grad p^n; replace it by the new gradient.
     if (incremental) g -= grad_old[i];

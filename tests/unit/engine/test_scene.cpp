@@ -271,3 +271,27 @@ TEST_CASE("a body as dense as its bath sinks far less than a heavy one") {
   const double sink_neutral = std::abs(y0 - neutral->body_centre(0).y());
   CHECK(sink_heavy > 5 * sink_neutral);
 }
+
+// docs/validation.md, settling: with the repulsive MPS gradient the hydrostatic pressure exerted
+// position-dependent forces on a distorted arrangement, and a heavy aggregate slowed down as if
+// held by a spring (-35 % per quarter second). The consistent gradient lets it sink steadily.
+TEST_CASE("a heavy body sinks at a steady speed") {
+  auto s = body_scene(2720, Vec3::Zero(), Vec3(0, -9.81, 0));
+  s->initialize();
+  auto mean_vy = [&](double t0, double t1) {
+    double sum = 0;
+    int n = 0;
+    while (s->time() < t1) {
+      s->step();
+      if (s->time() >= t0) {
+        sum += s->body_velocity(0).y();
+        ++n;
+      }
+    }
+    return sum / n;
+  };
+  const double v1 = mean_vy(0.15, 0.3);
+  const double v2 = mean_vy(0.3, 0.45);
+  CHECK(v1 < 0);
+  CHECK(std::abs(v2 - v1) < 0.05 * std::abs(v1));
+}
