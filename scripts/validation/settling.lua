@@ -40,7 +40,7 @@ local function run(n)
   local tank = g.open_box{ min = { 0, 0 }, max = { 2 * h, depth + 0.05 } }
   scene:walls(tank, { name = "tank" })
   scene:material{ name = "mortar", density = rho_f, model = "newtonian", viscosity = eta }
-  scene:material{ name = "ca", density = rho_s, model = "newtonian", viscosity = eta }
+  scene:material{ name = "ca", density = rho_s, model = "newtonian", viscosity = scc.param("eta_ca", eta) }
 
   local pts = scene:lattice_points(g.box{ min = { 0, 0 }, max = { 2 * h, depth } }, { formwork = tank })
   local cx, cy = h, depth / 2

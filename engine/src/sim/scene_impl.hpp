@@ -23,6 +23,9 @@ struct WallState {
 
 // A rigid cluster of fluid particles (a coarse-aggregate particle of DPMP / SI/DPMP): the
 // passively moving solid (PMS) of Koshizuka et al. (1998), as used by Xu and Li (2021).
+// Pair viscosity between two members of one body in the viscous step, relative to theirs.
+inline constexpr double rigid_viscosity_factor = 1e3;
+
 struct RigidBody {
   std::vector<std::int32_t> members;  // particle indices
   std::vector<Vec3> local;            // member offsets from the centre in the body frame, m

@@ -241,8 +241,14 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
       if (unknown[j] >= 0) {
         if (w == 0) continue;
         if (diag_at < 0 && j > i) diag_at = at++;  // keep column indices sorted
-        const double eta_j = p.viscosity[j];
-        const double eta_ij = 2.0 * eta_i * eta_j / (eta_i + eta_j);
+        // Members of rigid bodies count rigid_viscosity_factor times stiffer in the pair mean: the
+        // body does not deform within the step (else it flows like a drop and the PMS averaging
+        // after the step leaves it too little drag: a settling aggregate as viscous as its mortar
+        // sank 29 % too fast, docs/validation.md), and against fluid the harmonic mean then tends
+        // to 2 eta_fluid, the no-slip surface midway between the particles.
+        const double ei = p.body[i] >= 0 ? rigid_viscosity_factor * eta_i : eta_i;
+        const double ej = p.body[j] >= 0 ? rigid_viscosity_factor * p.viscosity[j] : p.viscosity[j];
+        const double eta_ij = 2.0 * ei * ej / (ei + ej);
         const double a = c * eta_ij * w;
         diag += a;
         inner[at] = unknown[j];
