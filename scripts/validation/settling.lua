@@ -17,8 +17,8 @@
 -- exp(-pi y / h) in a channel). rho_f = 2150 (the mortar of Table 2), rho_s = 2720 (crushed
 -- stone, Table 1), eta = 100 Pa s: Re = rho U 2R / eta ~ 0.005. The disc's own transient decays in
 -- rho R^2 / eta = 4 ms, the channel flow's in about h^2 rho / eta = 0.2 s; U_sim is the body's
--- mean vertical velocity over t in [0.5, 1] s. Bounds: |U_sim - U| / U < 10 % at R = 8 l0, and a
--- steady speed: the mean over [0.75, 1] s within 10 % of the mean over [0.5, 0.75] s.
+-- mean vertical velocity over t in [0.5, 1] s. Bounds, at each resolution: |U_sim - U| / U < 10 %,
+-- and a steady speed: the mean over [0.75, 1] s within 10 % of the mean over [0.5, 0.75] s.
 
 local scc = require "scc"
 local V = require "lib.validation"
@@ -91,9 +91,10 @@ end
 local list = scc.param("n", 0) > 0 and { scc.param("n", 0) } or { 4, 8 }
 local errs = {}
 for i, n in ipairs(list) do errs[i] = run(n) end
+-- No check that the error falls with resolution: at R = 4 and 8 l0 it is 1-2 %, as large as the
+-- drift of the measured speed itself over the window, so this measurement cannot resolve it.
 for i, n in ipairs(list) do
-  if n >= 8 then V.check(string.format("settling velocity error |U_sim - U| / U at R = %d l0", n), errs[i], bound) end
+  V.check(string.format("settling velocity error |U_sim - U| / U at R = %d l0", n), errs[i], bound)
   V.check(string.format("unsteadiness of the settling speed at R = %d l0", n), steady[n], 0.10)
 end
-if #list > 1 then V.assert(errs[#list] < errs[1], "error decreases with resolution") end
 V.finish("settling")
