@@ -676,6 +676,14 @@ int scene_body(lua_State* L) {
   const char* fname = "scene:body";
   SceneBox& box = check_scene(L, fname);
   const lua_Integer k = luaL_checkinteger(L, 2);
+  const long count = box.scene->body_count();
+  if (k < 1 || k > count) {
+    char want[64], got[32];
+    if (count > 0) std::snprintf(want, sizeof want, "a body number in [1, %ld]", count);
+    else std::snprintf(want, sizeof want, "a body number (the scene has none)");
+    std::snprintf(got, sizeof got, "%lld", static_cast<long long>(k));
+    field_error(L, fname, "body", want, got);
+  }
   const int dim = dim_of(box);
   Vec3 c, v, w;
   protect(L, fname, [&] {

@@ -61,7 +61,8 @@ fails(function() s2:add_body("ca", {}) end, "scene:add_body: body: no particles 
 fails(function() s2:add_body("stone", { { 0, 0 } }) end, "scene:add_body")
 fails(function() s2:add_body("ca", { { 0, 0 } }, { speed = 1 }) end, "scene:add_body: unknown key 'speed'")
 fails(function() s2:add_body("ca", { 0, 0, 0 }) end, "scene:add_body: positions: expected a flat array of 2 n numbers")
-fails(function() scene:body(2) end, "scene:body: body id: expected in [0, 1), got 1")
+fails(function() scene:body(2) end, "scene:body: body: expected a body number in [1, 1], got 2")
+fails(function() s2:body(1) end, "scene:body: body: expected a body number (the scene has none), got 1")
 fails(function() s2:lattice_points(g.box{ min = { 0, 0 }, max = { 0.001, 0.001 } }) end, "no lattice point")
 fails(function() s2:lattice_points(g.box{ min = { 0, 0 }, max = { 1, 1 } }, { velocity = { 1, 0 } }) end,
       "scene:lattice_points: unknown key 'velocity'")

@@ -56,32 +56,30 @@ void Scene::Impl::init_body(RigidBody& b) {
   const double l0 = def.spacing;
   const double vol = std::pow(l0, def.dim);
   const double self = l0 * l0 / 6.0;  // cube (square) of side l0 about its centre, per unit mass
-  {
-    b.mass.clear();
-    b.local.clear();
-    b.total_mass = 0;
-    // Centre of mass, measured from the first member (minimum image on periodic axes).
-    const Vec3 x0 = p.position[b.members[0]];
-    Vec3 c = Vec3::Zero();
-    for (auto i : b.members) {
-      const double m = p.density[i] * vol;
-      b.mass.push_back(m);
-      b.total_mass += m;
-      c += m * domain.delta(x0, p.position[i]);
-    }
-    b.centre = x0 + c / b.total_mass;
-    domain.wrap(b.centre);
-    b.orientation = Eigen::Quaterniond::Identity();
-    b.inertia_local = Mat3::Zero();
-    for (std::size_t k = 0; k < b.members.size(); ++k) {
-      const Vec3 d = domain.delta(b.centre, p.position[b.members[k]]);
-      b.local.push_back(d);
-      b.inertia_local += b.mass[k] * ((d.squaredNorm() + self) * Mat3::Identity() - d * d.transpose());
-    }
-    // The members start with the body's velocity (add_body gives them one).
-    b.velocity = p.velocity[b.members[0]];
-    b.omega = Vec3::Zero();
+  b.mass.clear();
+  b.local.clear();
+  b.total_mass = 0;
+  // Centre of mass, measured from the first member (minimum image on periodic axes).
+  const Vec3 x0 = p.position[b.members[0]];
+  Vec3 c = Vec3::Zero();
+  for (auto i : b.members) {
+    const double m = p.density[i] * vol;
+    b.mass.push_back(m);
+    b.total_mass += m;
+    c += m * domain.delta(x0, p.position[i]);
   }
+  b.centre = x0 + c / b.total_mass;
+  domain.wrap(b.centre);
+  b.orientation = Eigen::Quaterniond::Identity();
+  b.inertia_local = Mat3::Zero();
+  for (std::size_t k = 0; k < b.members.size(); ++k) {
+    const Vec3 d = domain.delta(b.centre, p.position[b.members[k]]);
+    b.local.push_back(d);
+    b.inertia_local += b.mass[k] * ((d.squaredNorm() + self) * Mat3::Identity() - d * d.transpose());
+  }
+  // The members start with the body's velocity (add_body gives them one).
+  b.velocity = p.velocity[b.members[0]];
+  b.omega = Vec3::Zero();
 }
 
 void Scene::Impl::move_bodies(double dt) {
@@ -96,14 +94,8 @@ void Scene::Impl::move_bodies(double dt) {
     Vec3 L = Vec3::Zero();
     for (std::size_t m = 0; m < b.members.size(); ++m)
       L += b.mass[m] * (R * b.local[m]).cross(p.velocity[b.members[m]] - V);
-    Vec3 w;
-    if (def.dim == 2) {
-      const Mat3 I = R * b.inertia_local * R.transpose();
-      w = Vec3(0, 0, L.z() / I(2, 2));
-    } else {
-      const Mat3 I = R * b.inertia_local * R.transpose();
-      w = I.ldlt().solve(L);
-    }
+    const Mat3 I = R * b.inertia_local * R.transpose();
+    const Vec3 w = def.dim == 2 ? Vec3(0, 0, L.z() / I(2, 2)) : Vec3(I.ldlt().solve(L));
     b.velocity = V;
     if (def.dim == 2) b.velocity.z() = 0;
     b.omega = w;
