@@ -634,9 +634,10 @@ void read_positions(lua_State* L, int idx, const char* fname, SceneBox& box, std
   }
 }
 
-// scene:add_particles(material, {{x,y,z}, ...} or {x1,y1,z1, x2,...}, {velocity =}) -> count
-int scene_add_particles(lua_State* L) {
-  const char* fname = "scene:add_particles";
+// The arguments of scene:add_particles and scene:add_body, (material, positions, {velocity =});
+// `add(material, points, velocity)` adds them and returns the integer the method returns.
+template <class Add>
+int add_points(lua_State* L, const char* fname, Add&& add) {
   SceneBox& box = check_scene(L, fname);
   check_idle(L, box, fname);
   int material = material_arg(L, box, 2, fname);
@@ -646,29 +647,26 @@ int scene_add_particles(lua_State* L) {
   Vec3 velocity = get_vec3(L, 4, fname, "velocity", Vec3::Zero());
   auto& pts = scratch<std::vector<Vec3>>(L);
   read_positions(L, 3, fname, box, pts);
-  protect(L, fname, [&] { box.scene->add_fluid(material, pts, velocity); });
-  lua_pushinteger(L, static_cast<lua_Integer>(pts.size()));
+  const lua_Integer result = protect(L, fname, [&] { return add(*box.scene, material, pts, velocity); });
   pts = std::vector<Vec3>{};
+  lua_pushinteger(L, result);
   return 1;
+}
+
+// scene:add_particles(material, {{x,y,z}, ...} or {x1,y1,z1, x2,...}, {velocity =}) -> count
+int scene_add_particles(lua_State* L) {
+  return add_points(L, "scene:add_particles", [](Scene& s, int m, const std::vector<Vec3>& pts, const Vec3& v) {
+    s.add_fluid(m, pts, v);
+    return static_cast<lua_Integer>(pts.size());
+  });
 }
 
 // scene:add_body(material, positions, {velocity =}) -> body number (1, 2, ...): the particles move
 // as one rigid cluster (a coarse-aggregate particle; PMS, engine/src/sim/bodies.cpp).
 int scene_add_body(lua_State* L) {
-  const char* fname = "scene:add_body";
-  SceneBox& box = check_scene(L, fname);
-  check_idle(L, box, fname);
-  int material = material_arg(L, box, 2, fname);
-  if (!lua_istable(L, 3)) type_error(L, fname, "positions", "a table of positions", 3);
-  opt_table(L, 4);
-  check_def_table(L, 4, fname, {"velocity"});
-  Vec3 velocity = get_vec3(L, 4, fname, "velocity", Vec3::Zero());
-  auto& pts = scratch<std::vector<Vec3>>(L);
-  read_positions(L, 3, fname, box, pts);
-  int id = protect(L, fname, [&] { return box.scene->add_body(material, pts, velocity); });
-  pts = std::vector<Vec3>{};
-  lua_pushinteger(L, id + 1);
-  return 1;
+  return add_points(L, "scene:add_body", [](Scene& s, int m, const std::vector<Vec3>& pts, const Vec3& v) {
+    return static_cast<lua_Integer>(s.add_body(m, pts, v)) + 1;
+  });
 }
 
 // scene:body(k) -> {centre =, velocity =, angular_velocity =}; scene:bodies() -> count
