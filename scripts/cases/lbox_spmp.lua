@@ -35,6 +35,17 @@ local scene, info = lbox.build(material, {
 print(string.format("L-box SPMP, concrete No. %d: %d particles of %.0f mm, %s", series, info.fluid,
                     spacing * 1000, tostring(scene)))
 
+-- The probe columns of one sample share one evaluation of the heights and of the flow state.
+local function per_sample(fn)
+  local at, value
+  return function(s)
+    if s:time() ~= at then at, value = s:time(), fn(s) end
+    return value
+  end
+end
+local heights = per_sample(function(s) return lbox.heights(s, info) end)
+local flow_state = per_sample(lbox.flow_state)
+
 local watch = lbox.rest_watch(scene, info, { speed = rest_speed, window = rest_window,
                                              after = info.options.gate_time })
 local result = scene:run{
@@ -42,14 +53,14 @@ local result = scene:run{
   output = out, every = 0.25, case_name = "lbox_spmp_" .. series,
   probes = { every = 0.1, csv = scc.output_dir("lbox_spmp_" .. series .. "_heights.csv"),
              columns = {
-               { "h_I", function(s) return lbox.heights(s, info)[1] end },
-               { "h_II", function(s) return lbox.heights(s, info)[2] end },
-               { "h_III", function(s) return lbox.heights(s, info)[3] end },
-               { "h_IV", function(s) return lbox.heights(s, info)[4] end },
+               { "h_I", function(s) return heights(s)[1] end },
+               { "h_II", function(s) return heights(s)[2] end },
+               { "h_III", function(s) return heights(s)[3] end },
+               { "h_IV", function(s) return heights(s)[4] end },
                { "front", function(s) return s:flow_front{ axis = "x", sign = 1 } end },
                { "kinetic_energy", function(s) return s:kinetic_energy() end },
-               { "yielded", function(s) return lbox.flow_state(s).yielded end },
-               { "max_speed", function(s) return lbox.flow_state(s).max_speed end },
+               { "yielded", function(s) return flow_state(s).yielded end },
+               { "max_speed", function(s) return flow_state(s).max_speed end },
              } },
 }
 local h = lbox.heights(scene, info)
