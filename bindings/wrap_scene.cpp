@@ -17,6 +17,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "lua_util.hpp"
@@ -1115,61 +1116,33 @@ int scene_field(lua_State* L) {
   }
   const Particles& p = box.scene->particles();
   const std::size_t n = p.size();
-  int dim = dim_of(box);
-  enum Kind { vec, num, i8, i32, derived } kind = num;
+  const int dim = dim_of(box);
+  // A vector field of the registry: one {x, y(, z)} table per particle.
   const std::vector<Vec3>* vf = nullptr;
-  const std::vector<double>* df = nullptr;
-  const std::vector<std::int8_t>* bf = nullptr;
-  const std::vector<std::int32_t>* jf = nullptr;
-  int derived_axis = -1;  // 0..2 velocity component, 3 speed, 4..6 position component
-  auto is = [&](const char* s) { return std::strcmp(name, s) == 0; };
-  if (is("position")) { kind = vec; vf = &p.position; }
-  else if (is("velocity")) { kind = vec; vf = &p.velocity; }
-  else if (is("normal")) { kind = vec; vf = &p.normal; }
-  else if (is("pressure")) df = &p.pressure;
-  else if (is("density")) df = &p.density;
-  else if (is("number_density")) df = &p.number_density;
-  else if (is("viscosity")) df = &p.viscosity;
-  else if (is("shear_rate")) df = &p.shear_rate;
-  else if (is("shear_strain")) df = &p.shear_strain;
-  else if (is("preyield_viscosity")) df = &p.preyield_viscosity;
-  else if (is("surface")) { kind = i8; bf = &p.surface; }
-  else if (is("branch")) { kind = i8; bf = &p.branch; }
-  else if (is("material")) { kind = i32; jf = &p.material; }
-  else if (is("wall")) { kind = i32; jf = &p.wall; }
-  else if (is("kind")) { kind = derived; derived_axis = 7; }
-  else if (is("body")) { kind = derived; derived_axis = 8; }
-  else if (is("vx")) { kind = derived; derived_axis = 0; }
-  else if (is("vy")) { kind = derived; derived_axis = 1; }
-  else if (is("vz")) { kind = derived; derived_axis = 2; }
-  else if (is("speed")) { kind = derived; derived_axis = 3; }
-  else if (is("x")) { kind = derived; derived_axis = 4; }
-  else if (is("y")) { kind = derived; derived_axis = 5; }
-  else if (is("z")) { kind = derived; derived_axis = 6; }
-  else {
-    value_error(L, fname, "name",
-               "one of position, velocity, normal, pressure, density, number_density, viscosity, shear_rate, "
-               "shear_strain, preyield_viscosity, surface, branch, material, wall, kind, body, vx, vy, vz, "
-               "speed, x, y, z",
-               2);
+  p.visit([&](const FieldInfo& f, const auto& a) {
+    if constexpr (std::is_same_v<typename std::decay_t<decltype(a)>::value_type, Vec3>)
+      if (f.role != FieldRole::scratch && f.name == name) vf = &a;
+  });
+  std::optional<FieldReader> reader;
+  bool unknown = false;
+  if (!vf) {
+    try {
+      reader.emplace(p, name, fname);
+    } catch (const ConfigError&) {
+      unknown = true;  // the Lua error is raised after the catch block (longjmp)
+    }
+  }
+  if (unknown) {
+    const std::string all = "one of " + FieldReader::vector_names() + ", " + FieldReader::names();
+    value_error(L, fname, "name", all.c_str(), 2);
   }
   lua_createtable(L, static_cast<int>(fluid_only ? 0 : n), 0);
   lua_Integer out = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (fluid_only && p.kind[i] != ParticleKind::fluid) continue;
-    switch (kind) {
-      case vec: push_vec3(L, i < vf->size() ? (*vf)[i] : Vec3::Zero(), dim); break;
-      case num: lua_pushnumber(L, i < df->size() ? (*df)[i] : 0.0); break;
-      case i8: lua_pushinteger(L, i < bf->size() ? (*bf)[i] : 0); break;
-      case i32: lua_pushinteger(L, i < jf->size() ? (*jf)[i] : -1); break;
-      case derived:
-        if (derived_axis <= 2) lua_pushnumber(L, p.velocity[i][derived_axis]);
-        else if (derived_axis == 3) lua_pushnumber(L, p.velocity[i].norm());
-        else if (derived_axis <= 6) lua_pushnumber(L, p.position[i][derived_axis - 4]);
-        else if (derived_axis == 7) lua_pushinteger(L, static_cast<int>(p.kind[i]));
-        else lua_pushinteger(L, p.body[i] + 1);  // body number, 0 for none
-        break;
-    }
+    if (vf) push_vec3(L, (*vf)[i], dim);
+    else if (reader->integer()) lua_pushinteger(L, static_cast<lua_Integer>((*reader)(i)));
+    else lua_pushnumber(L, (*reader)(i));
     lua_rawseti(L, -2, ++out);
   }
   return 1;

@@ -25,21 +25,7 @@ double Scene::surface_height(const Vec3& where, double radius) const {
 Scene::BoxStats Scene::box_stats(const Aabb& box, const std::string& field, int material) const {
   const Impl& s = *impl_;
   const Particles& p = s.p;
-  auto value = [&](std::size_t i) -> double {
-    if (field == "pressure") return p.pressure[i];
-    if (field == "speed") return p.velocity[i].norm();
-    if (field == "vx") return p.velocity[i].x();
-    if (field == "vy") return p.velocity[i].y();
-    if (field == "vz") return p.velocity[i].z();
-    if (field == "viscosity") return p.viscosity[i];
-    if (field == "shear_rate") return p.shear_rate[i];
-    if (field == "shear_strain") return p.shear_strain[i];
-    if (field == "density") return p.density[i];
-    if (field == "count") return 1.0;
-    throw ConfigError("box_stats: field: expected one of pressure, speed, vx, vy, vz, viscosity, shear_rate, "
-                      "shear_strain, density, count, got \"" + field + "\"");
-  };
-  value(0 < p.size() ? 0 : 0);  // validates the name even on an empty scene
+  const FieldReader value(p, field, "box_stats: field");
   BoxStats st;
   double sum = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
+#include <type_traits>
 
 #include "scc/core/error.hpp"
 #include "scc/io/run_writer.hpp"
@@ -20,17 +21,13 @@ std::string hms(double s) {
   return buf;
 }
 
+// Every field the registry marks for output (position, velocity, pressure and kind in their typed
+// slots, the others as doubles with their FieldCode applied).
 void write_frame(io::RunWriter& w, const Scene& scene, bool rheology) {
   const Particles& p = scene.particles();
   const std::size_t n = p.size();
   std::vector<std::int8_t> kind(n);
-  std::vector<double> material(n), surface(n), branch(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    kind[i] = static_cast<std::int8_t>(p.kind[i]);
-    material[i] = p.kind[i] == ParticleKind::fluid ? p.material[i] : -1 - p.wall[i];
-    surface[i] = p.surface[i];
-    branch[i] = p.branch[i];
-  }
+  for (std::size_t i = 0; i < n; ++i) kind[i] = static_cast<std::int8_t>(p.kind[i]);
   io::FrameView f;
   f.time = scene.time();
   f.step = scene.steps();
@@ -38,24 +35,20 @@ void write_frame(io::RunWriter& w, const Scene& scene, bool rheology) {
   f.velocity = p.velocity;
   f.pressure = p.pressure;
   f.kind = kind;
-  f.extra.push_back({"material", material});
-  f.extra.push_back({"surface", surface});
-  f.extra.push_back({"number_density", p.number_density});
-  f.extra.push_back({"viscosity", p.viscosity});
-  std::vector<double> body;
-  if (scene.body_count() > 0) {
-    body.resize(n);
-    for (std::size_t i = 0; i < n; ++i) body[i] = p.body[i] + 1;  // body number, 0 for none
-    f.extra.push_back({"body", body});
-  }
-  if (rheology) {
-    f.extra.push_back({"shear_rate", p.shear_rate});
-    f.extra.push_back({"shear_strain", p.shear_strain});
-    f.extra.push_back({"preyield_viscosity", p.preyield_viscosity});
-    f.extra.push_back({"branch", branch});
-    f.extra.push_back({"normal_stress", p.normal_stress});
-    f.extra.push_back({"restraint_strain", p.restraint_strain});
-  }
+  std::vector<std::vector<double>> columns;
+  columns.reserve(Particles::fields().size());
+  p.visit([&](const FieldInfo& info, const auto& a) {
+    using T = typename std::decay_t<decltype(a)>::value_type;
+    if constexpr (!std::is_same_v<T, Vec3>) {
+      if (info.name == "pressure" || info.name == "kind") return;
+      if (info.output == FieldOutput::never) return;
+      if (info.output == FieldOutput::rheology && !rheology) return;
+      if (info.output == FieldOutput::bodies && scene.body_count() == 0) return;
+      auto& c = columns.emplace_back(n);
+      for (std::size_t i = 0; i < n; ++i) c[i] = encoded(info, p, i, a[i], true);
+      f.extra.push_back({std::string(info.name), c});
+    }
+  });
   w.write_frame(f);
 }
 

@@ -11,28 +11,6 @@
 
 namespace scc {
 
-void Particles::resize(std::size_t n) {
-  position.resize(n, Vec3::Zero());
-  velocity.resize(n, Vec3::Zero());
-  pressure.resize(n, 0.0);
-  kind.resize(n, ParticleKind::fluid);
-  material.resize(n, -1);
-  wall.resize(n, -1);
-  normal.resize(n, Vec3::Zero());
-  body.resize(n, -1);
-  layer.resize(n, 0);
-  density.resize(n, 0.0);
-  number_density.resize(n, 0.0);
-  surface.resize(n, 0);
-  viscosity.resize(n, 0.0);
-  shear_rate.resize(n, 0.0);
-  shear_strain.resize(n, 0.0);
-  preyield_viscosity.resize(n, 0.0);
-  branch.resize(n, 0);
-  normal_stress.resize(n, 0.0);
-  restraint_strain.resize(n, 0.0);
-}
-
 namespace {
 
 void check_range(const std::string& key, double v, double lo, double hi, bool lo_open, bool hi_open) {
@@ -117,15 +95,15 @@ int Scene::add_wall(const WallDef& w, const BoundaryParticles& bp) {
   if (bp.normal.size() != n || bp.layer.size() != n)
     throw ConfigError("wall '" + w.name + "': position, normal and layer arrays differ in length");
   if (n == 0) throw ConfigError("wall '" + w.name + "': no boundary particles (is the geometry smaller than the spacing?)");
+  for (std::size_t k = 0; k < n; ++k)
+    if (!bp.position[k].allFinite()) throw ConfigError("wall '" + w.name + "': a particle position is not finite");
   Particles& p = impl_->p;
-  const std::size_t first = p.size();
-  p.resize(first + n);
+  const std::size_t first = p.append(n);
   WallState ws;
   ws.def = w;
   const int id = static_cast<int>(impl_->walls.size());
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t i = first + k;
-    if (!bp.position[k].allFinite()) throw ConfigError("wall '" + w.name + "': a particle position is not finite");
     p.position[i] = bp.position[k];
     if (impl_->def.dim == 2) p.position[i].z() = 0;
     p.normal[i] = bp.normal[k];
@@ -171,12 +149,12 @@ void Scene::add_fluid(int material, std::span<const Vec3> positions, const Vec3&
   if (material < 0 || material >= static_cast<int>(impl_->materials.size()))
     throw ConfigError(expected("fill: material id", "an existing material", material));
   if (!velocity.allFinite()) throw ConfigError("fill: velocity: expected finite numbers");
+  for (std::size_t k = 0; k < positions.size(); ++k)
+    if (!positions[k].allFinite()) throw ConfigError("fill: particle " + std::to_string(k) + " has a non-finite position");
   Particles& p = impl_->p;
-  const std::size_t first = p.size();
-  p.resize(first + positions.size());
+  const std::size_t first = p.append(positions.size());
   for (std::size_t k = 0; k < positions.size(); ++k) {
     const std::size_t i = first + k;
-    if (!positions[k].allFinite()) throw ConfigError("fill: particle " + std::to_string(k) + " has a non-finite position");
     p.position[i] = positions[k];
     if (impl_->def.dim == 2) p.position[i].z() = 0;
     p.velocity[i] = velocity;
@@ -239,7 +217,7 @@ void Scene::initialize() {
       s.has_bounds = true;
     }
 
-  s.active.assign(p.size(), 1);
+  s.p.active.assign(p.size(), 1);
   s.update_walls(0.0, 0.0);
 
   // Fluid placed outside the formwork (beyond the boundary particles, less the open up side).
@@ -257,7 +235,7 @@ void Scene::initialize() {
   std::vector<std::uint8_t> query(p.size()), target(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
     query[i] = p.kind[i] == ParticleKind::fluid;
-    target[i] = s.active[i];
+    target[i] = s.p.active[i];
   }
   mps::NeighbourList close;
   close.build(p.position, query, target, 0.5 * l0 - 1e-9, s.domain);
@@ -271,8 +249,6 @@ void Scene::initialize() {
                         std::to_string(close.pairs()) + " overlapping pairs in all");
     }
   s.init_bodies();
-  s.u_star.resize(p.size());
-  s.r_star.resize(p.size());
   s.initialized = true;
 }
 

@@ -48,7 +48,6 @@ struct Scene::Impl {
   mps::LatticeConstants lc;
   mps::NeighbourList nbr;
   std::unique_ptr<solver::LinearSolver> pressure_solver, viscosity_solver;
-  std::vector<std::uint8_t> active;   // 0 for a hidden wall particle (in its slot)
   double time = 0;
   long steps = 0;
   double dt_last = 0;
@@ -62,7 +61,6 @@ struct Scene::Impl {
   long fluid_count = 0;
 
   // Scratch of the step, kept to avoid reallocation.
-  std::vector<Vec3> u_star, r_star;
   std::vector<std::int32_t> unknown;  // particle -> unknown index, -1 if none
   std::vector<std::int32_t> slip_wall;  // fluid particle -> nearest murata wall particle, -1 if none
   std::vector<Vec3> grad_old;           // pressure predictor: grad p^n at r^n (empty: plain scheme)

@@ -69,7 +69,7 @@ void Scene::Impl::update_walls(double t_new, double dt) {
       if (hide) {
         const Vec3& x = p.position[i];
         const Aabb& b = w.def.hidden_region;
-        active[i] = !((x.array() >= b.lo.array()).all() && (x.array() <= b.hi.array()).all());
+        p.active[i] = !((x.array() >= b.lo.array()).all() && (x.array() <= b.hi.array()).all());
       }
     }
   }
@@ -289,8 +289,8 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
   rep.viscosity_iterations = res.iterations;
   rep.viscosity_residual = res.residual;
   for (long r = 0; r < m; ++r) {
-    u_star[rows[r]] = X.row(r).transpose();
-    if (def.dim == 2) u_star[rows[r]].z() = 0;
+    p.u_star[rows[r]] = X.row(r).transpose();
+    if (def.dim == 2) p.u_star[rows[r]].z() = 0;
   }
   return res.iterations;
 }
@@ -376,7 +376,7 @@ void Scene::Impl::free_surface() {
   const long n = static_cast<long>(p.size());
 #pragma omp parallel for schedule(static)
   for (long i = 0; i < n; ++i) {
-    if (p.kind[i] == ParticleKind::dummy || !active[i]) {
+    if (p.kind[i] == ParticleKind::dummy || !p.active[i]) {
       p.surface[i] = 0;
       p.number_density[i] = 0;
       continue;
@@ -385,7 +385,7 @@ void Scene::Impl::free_surface() {
     int cnt = 0;
     bool fluid_near = p.kind[i] == ParticleKind::fluid;
     for (auto j : nbr.of(i)) {
-      const double d = domain.delta(r_star[i], r_star[j]).norm();
+      const double d = domain.delta(p.r_star[i], p.r_star[j]).norm();
       const double w = weight(d, re);
       if (w > 0) { nd += w; ++cnt; }
       if (!fluid_near && p.kind[j] == ParticleKind::fluid && d < re_l) fluid_near = true;
@@ -412,7 +412,7 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
   std::vector<std::int32_t> rows;
   int surface = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (!active[i] || p.kind[i] == ParticleKind::dummy) continue;
+    if (!p.active[i] || p.kind[i] == ParticleKind::dummy) continue;
     if (p.surface[i]) { surface += p.kind[i] == ParticleKind::fluid; continue; }
     unknown[i] = static_cast<std::int32_t>(rows.size());
     rows.push_back(static_cast<std::int32_t>(i));
@@ -428,10 +428,10 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
   const bool predictor = !grad_old.empty();
   auto vel = [&](std::int32_t j) -> Vec3 {
     if (p.kind[j] != ParticleKind::fluid) return p.velocity[j];
-    if (predictor) return u_star[j] + (dt / p.density[j]) * grad_old[j];
-    return u_star[j];
+    if (predictor) return p.u_star[j] + (dt / p.density[j]) * grad_old[j];
+    return p.u_star[j];
   };
-  const std::vector<int> outer = row_offsets(rows, r_star, re_l);
+  const std::vector<int> outer = row_offsets(rows, p.r_star, re_l);
   std::vector<int> inner(outer[m]);
   std::vector<double> val(outer[m]);
   Eigen::MatrixXd B(m, 1), X(m, 1);
@@ -446,8 +446,8 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
     int at = outer[r];
     int diag_at = -1;
     for (auto j : nbr.of(i)) {
-      if (!active[j]) continue;
-      const Vec3 rij = domain.delta(r_star[i], r_star[j]);
+      if (!p.active[j]) continue;
+      const Vec3 rij = domain.delta(p.r_star[i], p.r_star[j]);
       const double d = rij.norm();
       const double wd = weight(d, re_d);
       if (wd > 0) {
@@ -507,7 +507,7 @@ Vec3 Scene::Impl::pressure_gradient(std::size_t i, const std::vector<Vec3>& pos,
                                      bool repulsive) const {
   const double re = def.re_density * def.spacing;
   const double c = def.dim / lc.n0_density;
-  auto take = [&](std::int32_t j) { return p.kind[j] != ParticleKind::dummy && active[j]; };
+  auto take = [&](std::int32_t j) { return p.kind[j] != ParticleKind::dummy && p.active[j]; };
   bool near_surface = p.surface[i] != 0;
   Mat3 M = Mat3::Zero();
   Vec3 b = Vec3::Zero(), s = Vec3::Zero();
@@ -552,13 +552,13 @@ void Scene::Impl::correct(double dt) {
   for (long i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
     // Members of a rigid body need no anti-clustering term: they cannot cluster.
-    Vec3 g = pressure_gradient(i, r_star, p.pressure, p.body[i] < 0);
+    Vec3 g = pressure_gradient(i, p.r_star, p.pressure, p.body[i] < 0);
     // Pressure predictor: u* already holds -(dt/rho) grad p^n; replace it by the new gradient.
     if (incremental) g -= grad_old[i];
-    Vec3 u = u_star[i] - (dt / p.density[i]) * g;
+    Vec3 u = p.u_star[i] - (dt / p.density[i]) * g;
     if (def.dim == 2) u.z() = 0;
     p.velocity[i] = u;
-    p.position[i] = r_star[i] + dt * (u - u_star[i]);
+    p.position[i] = p.r_star[i] + dt * (u - p.u_star[i]);
     domain.wrap(p.position[i]);
   }
 }
@@ -602,9 +602,9 @@ StepReport Scene::step() {
   // (walls far from the concrete take no part in the step).
   std::vector<std::uint8_t> query(n), target(n), walls_near(n);
   for (long i = 0; i < n; ++i) {
-    target[i] = s.active[i];
-    query[i] = s.active[i] && s.p.kind[i] == ParticleKind::fluid;
-    walls_near[i] = s.active[i] && s.p.kind[i] == ParticleKind::wall;
+    target[i] = s.p.active[i];
+    query[i] = s.p.active[i] && s.p.kind[i] == ParticleKind::fluid;
+    walls_near[i] = s.p.active[i] && s.p.kind[i] == ParticleKind::wall;
   }
   const double skin = 0;  // pairs that come within re during the step are left out (< 0.2 l0 motion)
   const double radius = std::max(s.def.re_laplacian, s.def.re_density) * s.def.spacing + skin;
@@ -618,8 +618,8 @@ StepReport Scene::step() {
   if (s.def.incremental_pressure && s.steps == 0) {
     const Vec3 a = s.def.gravity + s.def.body_force;
     for (long i = 0; i < n; ++i) {
-      s.r_star[i] = s.p.position[i];
-      s.u_star[i] = s.p.kind[i] == ParticleKind::fluid ? Vec3(s.p.velocity[i] + dt * a) : s.p.velocity[i];
+      s.p.r_star[i] = s.p.position[i];
+      s.p.u_star[i] = s.p.kind[i] == ParticleKind::fluid ? Vec3(s.p.velocity[i] + dt * a) : s.p.velocity[i];
     }
     s.grad_old.clear();
     s.free_surface();
@@ -635,10 +635,10 @@ StepReport Scene::step() {
   rep.t_viscosity = t3 - t2;
 
   for (long i = 0; i < n; ++i) {
-    if (s.p.kind[i] == ParticleKind::fluid) s.r_star[i] = s.p.position[i] + dt * s.u_star[i];
-    else s.r_star[i] = s.p.position[i];
+    if (s.p.kind[i] == ParticleKind::fluid) s.p.r_star[i] = s.p.position[i] + dt * s.p.u_star[i];
+    else s.p.r_star[i] = s.p.position[i];
   }
-  rep.collisions = s.collision_guard(dt, s.r_star, s.u_star);
+  rep.collisions = s.collision_guard(dt, s.p.r_star, s.p.u_star);
   s.free_surface();
   double t4 = omp_get_wtime();
   s.solve_pressure(dt, rep);
