@@ -214,7 +214,7 @@ int l_scene(lua_State* L) {
                    "collision_restitution", "density_weight", "compressibility", "pressure_solver",
                    "viscosity_solver", "preconditioner", "tolerance", "solver_tolerance",
                    "max_iterations", "solver_max_iterations", "periodic", "body_force", "max_speed",
-                   "threads", "incremental_pressure"});
+                   "threads", "incremental_pressure", "max_retries", "dt_growth"});
   SceneDef& d = scratch<SceneDef>(L);
   d.dim = static_cast<int>(get_integer(L, 1, fname, "dim", d.dim, Range::closed(2, 3)));
   d.spacing = get_number(L, 1, fname, "spacing", d.spacing, Range::positive());
@@ -227,6 +227,8 @@ int l_scene(lua_State* L) {
   d.courant = get_number(L, 1, fname, "courant", d.courant);
   d.dt_max = get_number(L, 1, fname, "dt_max", d.dt_max);
   d.dt_min = get_number(L, 1, fname, "dt_min", d.dt_min);
+  d.max_retries = static_cast<int>(get_integer(L, 1, fname, "max_retries", d.max_retries));
+  d.dt_growth = get_number(L, 1, fname, "dt_growth", d.dt_growth);
   d.collision_distance = get_number(L, 1, fname, "collision_distance", d.collision_distance);
   d.collision_restitution = get_number(L, 1, fname, "collision_restitution", d.collision_restitution);
   d.density_weight = get_number(L, 1, fname, "density_weight", d.density_weight);
@@ -727,6 +729,7 @@ void push_step_report(lua_State* L, const StepReport& r) {
   set_number(L, "pressure_residual", r.pressure_residual);
   set_integer(L, "collisions", r.collisions);
   set_integer(L, "surface_particles", r.surface_particles);
+  set_integer(L, "rejected", r.rejected);
   set_number(L, "max_speed", r.max_speed);
   set_number(L, "kinetic_energy", r.kinetic_energy);
   set_number(L, "t_neighbours", r.t_neighbours);
@@ -971,6 +974,7 @@ int scene_run(lua_State* L) {
   }
   set_integer(L, "viscosity_iterations", r.viscosity_iterations);
   set_integer(L, "pressure_iterations", r.pressure_iterations);
+  set_integer(L, "rejected", r.rejected);
   set_number(L, "t_neighbours", r.t_neighbours);
   set_number(L, "t_rheology", r.t_rheology);
   set_number(L, "t_viscosity", r.t_viscosity);

@@ -60,6 +60,13 @@ void Particles::permute(std::span<const std::int32_t> order) {
   });
 }
 
+void Particles::copy_fields(const Particles& from, FieldRole role) {
+#define SCC_FIELD_COPY(type, name, init, unit, r, output, code, doc) \
+  if (FieldRole::r == role) name.assign(from.name.begin(), from.name.end());
+  SCC_PARTICLE_FIELDS(SCC_FIELD_COPY)
+#undef SCC_FIELD_COPY
+}
+
 FieldReader::FieldReader(const Particles& p, std::string_view name, std::string_view where) : p_(&p) {
   static constexpr const char* components[] = {"vx", "vy", "vz", "x", "y", "z"};
   for (int k = 0; k < 6; ++k)

@@ -75,40 +75,43 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step) {
     writer->set_attribute("status", "running");
     write_frame(*writer, *this, s.need_rheology);
   }
-  double last_frame = s.time;
-  double next_frame = s.time + d.output_every;
+  double last_frame = s.clock.time;
+  double next_frame = s.clock.time + d.output_every;
   double next_progress = wall0 + d.progress_every;
-  const double t_start = s.time;
-  const long step0 = s.steps;
+  const double t_start = s.clock.time;
+  const long step0 = s.clock.steps;
   try {
     while (true) {
-      if (s.time >= d.t_end - 1e-12) { rep.stop_reason = "time"; break; }
-      if (d.max_steps >= 0 && s.steps - step0 >= d.max_steps) { rep.stop_reason = "steps"; break; }
+      if (s.clock.time >= d.t_end - 1e-12) { rep.stop_reason = "time"; break; }
+      if (d.max_steps >= 0 && s.clock.steps - step0 >= d.max_steps) { rep.stop_reason = "steps"; break; }
       const StepReport st = step();
       rep.viscosity_iterations += st.viscosity_iterations;
       rep.pressure_iterations += st.pressure_iterations;
+      rep.rejected += st.rejected;
       rep.t_neighbours += st.t_neighbours;
       rep.t_rheology += st.t_rheology;
       rep.t_viscosity += st.t_viscosity;
       rep.t_pressure += st.t_pressure;
       rep.t_other += st.t_other;
       const bool go_on = on_step ? on_step(st) : true;
-      if (writer && s.time >= next_frame - 1e-12) {
+      if (writer && s.clock.time >= next_frame - 1e-12) {
         write_frame(*writer, *this, s.need_rheology);
-        last_frame = s.time;
-        while (next_frame <= s.time + 1e-12) next_frame += d.output_every;
+        last_frame = s.clock.time;
+        while (next_frame <= s.clock.time + 1e-12) next_frame += d.output_every;
       }
       const double now = omp_get_wtime();
       if (d.progress && now >= next_progress) {
-        const double done = (s.time - t_start) / (d.t_end - t_start);
+        const double done = (s.clock.time - t_start) / (d.t_end - t_start);
         const double left = done > 0 ? (now - wall0) * (1 - done) / done : NAN;
-        std::fprintf(stderr, "t = %.4f / %.4g s  step %ld  dt %.2e s  |u|max %.3g m/s  iter v/p %d/%d  wall %s  left %s%s\n",
-                     s.time, d.t_end, s.steps, st.dt, st.max_speed, st.viscosity_iterations, st.pressure_iterations,
-                     hms(now - wall0).c_str(), hms(left).c_str(), d.stop == "rest" ? " (or at rest)" : "");
+        char rej[48] = "";
+        if (rep.rejected > 0) std::snprintf(rej, sizeof rej, "  rejected %ld", rep.rejected);
+        std::fprintf(stderr, "t = %.4f / %.4g s  step %ld  dt %.2e s  |u|max %.3g m/s  iter v/p %d/%d%s  wall %s  left %s%s\n",
+                     s.clock.time, d.t_end, s.clock.steps, st.dt, st.max_speed, st.viscosity_iterations, st.pressure_iterations,
+                     rej, hms(now - wall0).c_str(), hms(left).c_str(), d.stop == "rest" ? " (or at rest)" : "");
         next_progress = now + d.progress_every;
       }
       if (!go_on) { rep.stop_reason = "callback"; break; }
-      if (d.stop == "rest" && s.time >= d.rest_min_time) {
+      if (d.stop == "rest" && s.clock.time >= d.rest_min_time) {
         const double ke_per_mass = st.kinetic_energy / (double(s.fluid_count) * std::pow(s.def.spacing, s.def.dim) *
                                                         s.wall_density);
         if (ke_per_mass < d.rest_energy) { rep.stop_reason = "rest"; break; }
@@ -121,12 +124,12 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step) {
     }
     throw;
   }
-  rep.steps = s.steps - step0;
-  rep.time = s.time;
+  rep.steps = s.clock.steps - step0;
+  rep.time = s.clock.time;
   rep.wall_time = omp_get_wtime() - wall0;
   if (writer) {
     // The final state, unless it is the last frame already (a repeated time confuses readers).
-    if (writer->frames() == 0 || s.time > last_frame) write_frame(*writer, *this, s.need_rheology);
+    if (writer->frames() == 0 || s.clock.time > last_frame) write_frame(*writer, *this, s.need_rheology);
     writer->set_attribute("status", "finished: " + rep.stop_reason);
     writer->set_attribute("steps", double(rep.steps));
     writer->close(rep.wall_time);
@@ -134,7 +137,7 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step) {
     rep.output = writer->path();
   }
   if (d.progress)
-    std::fprintf(stderr, "done: t = %.4f s, %ld steps, wall %s, stop: %s\n", s.time, rep.steps,
+    std::fprintf(stderr, "done: t = %.4f s, %ld steps, wall %s, stop: %s\n", s.clock.time, rep.steps,
                  hms(rep.wall_time).c_str(), rep.stop_reason.c_str());
   return rep;
 }

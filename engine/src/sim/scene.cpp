@@ -39,6 +39,8 @@ Scene::Scene(const SceneDef& d) : impl_(std::make_unique<Impl>()) {
   check_positive("dt_max", d.dt_max);
   check_positive("dt_min", d.dt_min);
   if (d.dt_min > d.dt_max) throw ConfigError(expected("dt_min", "<= dt_max", d.dt_min));
+  check_range("max_retries", d.max_retries, 0, 20, false, false);
+  check_range("dt_growth", d.dt_growth, 1, 10, false, false);
   check_range("collision_distance", d.collision_distance, 0, 1, false, true);
   check_range("collision_restitution", d.collision_restitution, 0, 1, false, false);
   check_range("density_weight", d.density_weight, 0, 1, false, false);
@@ -252,8 +254,8 @@ void Scene::initialize() {
   s.initialized = true;
 }
 
-double Scene::time() const { return impl_->time; }
-long Scene::steps() const { return impl_->steps; }
+double Scene::time() const { return impl_->clock.time; }
+long Scene::steps() const { return impl_->clock.steps; }
 const Particles& Scene::particles() const { return impl_->p; }
 double Scene::n0_density() const { return impl_->lc.n0_density; }
 double Scene::n0_laplacian() const { return impl_->lc.n0_laplacian; }

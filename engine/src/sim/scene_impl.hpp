@@ -1,6 +1,7 @@
 #pragma once
 // Internal state of a Scene, shared by scene.cpp (set-up), step.cpp (the I-MPS step), run.cpp
 // (run loop, output, progress) and probes.cpp.
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -37,6 +38,25 @@ struct RigidBody {
   Mat3 inertia_local = Mat3::Zero();  // about the centre, body frame (members as cubes of side l0)
 };
 
+// The clock and the time-step controller: part of the state a checkpoint holds.
+struct Clock {
+  double time = 0;     // s
+  long steps = 0;      // accepted steps
+  double dt_last = 0;  // s, of the last accepted step
+  double dt_limit = std::numeric_limits<double>::infinity();  // s, lowered by a rejected step
+  long rejected = 0;   // rejected attempts in all
+};
+
+// What a rejected step restores: the registry's state fields, wall and body poses, the clock.
+struct StepUndo {
+  Particles p;
+  struct WallPose { Vec3 displacement, velocity; };
+  struct BodyPose { Vec3 centre; Eigen::Quaterniond orientation; Vec3 velocity, omega; };
+  std::vector<WallPose> walls;
+  std::vector<BodyPose> bodies;
+  Clock clock;
+};
+
 struct Scene::Impl {
   SceneDef def;
   Particles p;
@@ -48,9 +68,9 @@ struct Scene::Impl {
   mps::LatticeConstants lc;
   mps::NeighbourList nbr;
   std::unique_ptr<solver::LinearSolver> pressure_solver, viscosity_solver;
-  double time = 0;
-  long steps = 0;
-  double dt_last = 0;
+  Clock clock;
+  StepUndo undo;                      // the state before the step in progress
+  bool progress_warnings = true;      // rejected steps reported on stderr
   bool initialized = false;
   double wall_density = 1000;         // density assigned to boundary particles in the PPE
   bool has_bounds = false;            // fluid must stay within the boundary particles' bounds
@@ -101,6 +121,10 @@ struct Scene::Impl {
     const double hi = -rij.dot(p.normal[j]) - dj;
     return 1.0 + dj / std::max(hi, 0.25 * def.spacing);
   }
+  void save_state(StepUndo& u) const;
+  void restore_state(const StepUndo& u);
+  StepReport advance(double dt);  // one attempt at a step of dt; throws on failure
+  void reject(const Error& e, double& dt, int& rejected);
   void update_walls(double t_new, double dt);
   std::vector<int> row_offsets(const std::vector<std::int32_t>& rows, const std::vector<Vec3>& pos, double re) const;
   double choose_dt() const;

@@ -80,7 +80,7 @@ double Scene::Impl::choose_dt() const {
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.kind[i] == ParticleKind::fluid) umax = std::max(umax, p.velocity[i].norm());
   for (const auto& w : walls) umax = std::max(umax, w.velocity.norm());
-  double dt = def.dt_max;
+  double dt = std::min(def.dt_max, clock.dt_limit);
   if (umax > 0) dt = std::min(dt, def.courant * def.spacing / umax);
   // At rest (the first step) the velocity limit says nothing and dt_max alone would rule: bound dt
   // also by the acceleration, dt <= courant sqrt(l0 / |a|): a particle starting from rest moves at
@@ -90,7 +90,7 @@ double Scene::Impl::choose_dt() const {
   if (dt < def.dt_min) {
     char buf[200];
     std::snprintf(buf, sizeof buf, "time step %.3g s fell below dt_min = %.3g s at t = %.6g s (max speed %.3g m/s)",
-                  dt, def.dt_min, time, umax);
+                  dt, def.dt_min, clock.time, umax);
     throw NumericalError(buf);
   }
   return dt;
@@ -570,7 +570,7 @@ void Scene::Impl::check_state() const {
     bool below = false;
     if (const int k = outside_bounds(p.position[i], tol, below); k >= 0) {
       char buf[200];
-      std::snprintf(buf, sizeof buf, "step %ld (t = %.6g s): fluid particle %zu of material '%s' at ", steps, time, i,
+      std::snprintf(buf, sizeof buf, "step %ld (t = %.6g s): fluid particle %zu of material '%s' at ", clock.steps, clock.time, i,
                     materials[p.material[i]].name.c_str());
       throw NumericalError(std::string(buf) + format_vec(p.position[i]) +
                            " has left the formwork (beyond the boundary particles on " + "xyz"[k] +
@@ -580,7 +580,7 @@ void Scene::Impl::check_state() const {
     const double s = p.velocity[i].norm();
     if (!std::isfinite(s) || !p.position[i].allFinite() || s > def.max_speed) {
       char buf[160];
-      std::snprintf(buf, sizeof buf, "step %ld (t = %.6g s): fluid particle %zu of material '%s' at ", steps, time,
+      std::snprintf(buf, sizeof buf, "step %ld (t = %.6g s): fluid particle %zu of material '%s' at ", clock.steps, clock.time,
                     i, materials[p.material[i]].name.c_str());
       throw NumericalError(std::string(buf) + format_vec(p.position[i]) + " has velocity " + format_vec(p.velocity[i]) +
                            (std::isfinite(s) ? " above max_speed" : " (not finite)") +
@@ -589,13 +589,81 @@ void Scene::Impl::check_state() const {
   }
 }
 
+void Scene::Impl::save_state(StepUndo& u) const {
+  u.p.copy_fields(p, FieldRole::state);
+  u.walls.resize(walls.size());
+  for (std::size_t k = 0; k < walls.size(); ++k) u.walls[k] = {walls[k].displacement, walls[k].velocity};
+  u.bodies.resize(bodies.size());
+  for (std::size_t k = 0; k < bodies.size(); ++k)
+    u.bodies[k] = {bodies[k].centre, bodies[k].orientation, bodies[k].velocity, bodies[k].omega};
+  u.clock = clock;
+}
+
+void Scene::Impl::restore_state(const StepUndo& u) {
+  p.copy_fields(u.p, FieldRole::state);
+  for (std::size_t k = 0; k < walls.size(); ++k) {
+    walls[k].displacement = u.walls[k].displacement;
+    walls[k].velocity = u.walls[k].velocity;
+  }
+  for (std::size_t k = 0; k < bodies.size(); ++k) {
+    bodies[k].centre = u.bodies[k].centre;
+    bodies[k].orientation = u.bodies[k].orientation;
+    bodies[k].velocity = u.bodies[k].velocity;
+    bodies[k].omega = u.bodies[k].omega;
+  }
+  clock = u.clock;
+}
+
+// A step is a transaction: the state is saved first (the registry's state fields, wall and body
+// poses, the clock), and a step that fails -- a linear solve that does not converge, a particle
+// that runs away or leaves the formwork -- is rejected: the state is restored and the step is
+// retried with half the time step, up to max_retries times (docs/method.md, "rejected steps").
+// After a rejection the step may grow again by dt_growth per accepted step.
 StepReport Scene::step() {
   initialize();
   Impl& s = *impl_;
+  s.save_state(s.undo);
+  double dt = s.choose_dt();
+  int rejected = 0;
+  while (true) {
+    try {
+      StepReport rep = s.advance(dt);
+      rep.rejected = rejected;
+      s.clock.rejected += rejected;
+      s.clock.dt_limit = std::min(s.def.dt_max, s.clock.dt_limit * s.def.dt_growth);
+      return rep;
+    } catch (const SolverError& e) {
+      s.reject(e, dt, rejected);
+    } catch (const NumericalError& e) {
+      s.reject(e, dt, rejected);
+    }
+  }
+}
+
+// Restores the state after a failed attempt and halves dt, or rethrows when no retry is left.
+void Scene::Impl::reject(const Error& e, double& dt, int& rejected) {
+  restore_state(undo);
+  const double next = 0.5 * dt;
+  if (rejected >= def.max_retries || next < def.dt_min) {
+    if (rejected == 0) throw;
+    const std::string note = " (the step was rejected " + std::to_string(rejected + 1) + " times, dt down to " +
+                             format_number(dt) + " s)";
+    if (const auto* se = dynamic_cast<const SolverError*>(&e)) throw SolverError(se->what() + note, se->iterations, se->residual);
+    throw NumericalError(e.what() + note);
+  }
+  ++rejected;
+  if (progress_warnings)
+    std::fprintf(stderr, "step %ld rejected at t = %.6g s with dt = %.3g s (%s); retrying with dt = %.3g s\n",
+                 clock.steps + 1, clock.time, dt, e.what(), next);
+  dt = next;
+  clock.dt_limit = next;
+}
+
+StepReport Scene::Impl::advance(double dt) {
+  Impl& s = *this;
   StepReport rep;
   double t0 = omp_get_wtime();
-  const double dt = s.choose_dt();
-  if (s.any_motion) s.update_walls(s.time + dt, dt);  // fixed walls: no moving-wall stage
+  if (s.any_motion) s.update_walls(s.clock.time + dt, dt);  // fixed walls: no moving-wall stage
 
   const long n = static_cast<long>(s.p.size());
   // Fluid particles get neighbour lists; wall particles only when fluid is within reach of them
@@ -615,7 +683,7 @@ StepReport Scene::step() {
   // Pressure predictor: the first step starts from the pressure of a fluid at rest in free fall
   // (PPE with u* = dt (g + f), no viscosity, at the present positions), close to hydrostatic, so
   // a resting viscous fluid need not creep to build it up (nor the laws start from sigma_n = 0).
-  if (s.def.incremental_pressure && s.steps == 0) {
+  if (s.def.incremental_pressure && s.clock.steps == 0) {
     const Vec3 a = s.def.gravity + s.def.body_force;
     for (long i = 0; i < n; ++i) {
       s.p.r_star[i] = s.p.position[i];
@@ -654,13 +722,13 @@ StepReport Scene::step() {
       if (s.p.kind[i] == ParticleKind::fluid && s.p.branch[i] == static_cast<std::int8_t>(rheology::Branch::yielded))
         s.p.shear_strain[i] += s.p.shear_rate[i] * dt;
   }
-  s.time += dt;
-  s.steps += 1;
-  s.dt_last = dt;
+  s.clock.time += dt;
+  s.clock.steps += 1;
+  s.clock.dt_last = dt;
   s.check_state();
 
-  rep.step = s.steps;
-  rep.time = s.time;
+  rep.step = s.clock.steps;
+  rep.time = s.clock.time;
   rep.dt = dt;
   double ke = 0, vmax = 0;
   for (long i = 0; i < n; ++i)

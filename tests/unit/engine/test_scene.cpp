@@ -297,3 +297,55 @@ TEST_CASE("a heavy body sinks at a steady speed") {
   // viscous transient, rho L^2 / eta ~ 10 s here, is still running).
   CHECK(std::abs(v2 - v1) < 0.15 * std::abs(v1));
 }
+
+namespace {
+// A free-falling 2D drop (no walls): after the first step from rest every particle moves at about
+// g dt, so max_speed decides whether a step of a given dt is accepted.
+std::unique_ptr<Scene> falling_drop(double dt_max, double max_speed, int max_retries, int solver_iterations = 5000) {
+  SceneDef d;
+  d.dim = 2;
+  d.spacing = 0.01;
+  d.gravity = Vec3(0, -9.81, 0);
+  d.threads = 1;
+  d.courant = 1.0;
+  d.dt_max = dt_max;
+  d.max_speed = max_speed;
+  d.max_retries = max_retries;
+  d.solver_max_iterations = solver_iterations;
+  auto s = std::make_unique<Scene>(d);
+  std::vector<Vec3> x;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) x.emplace_back((i + 0.5) * 0.01, (j + 0.5) * 0.01, 0.0);
+  s->add_fluid(s->add_material(MaterialDef{"fluid", 1000, rheology::Newtonian{1.0}}), x);
+  return s;
+}
+}  // namespace
+
+TEST_CASE("a failed step is rejected and retried with half the time step") {
+  // dt = 10 ms gives |u| ~ 0.098 m/s > 0.07: rejected; 5 ms gives 0.049: accepted.
+  auto s = falling_drop(0.01, 0.07, 4);
+  const auto rep = s->step();
+  CHECK(rep.rejected == 1);
+  CHECK(rep.dt == doctest::Approx(0.005));
+  CHECK(s->time() == doctest::Approx(0.005));
+  CHECK(s->steps() == 1);
+  // Without retries the same step fails.
+  auto t = falling_drop(0.01, 0.07, 0);
+  CHECK_THROWS_AS(t->step(), NumericalError);
+}
+
+TEST_CASE("a rejected step leaves the state as it was") {
+  // The pressure solve cannot converge in one iteration: every attempt fails.
+  auto s = falling_drop(0.005, 100, 2, 1);
+  s->initialize();
+  const Particles before = s->particles();
+  CHECK_THROWS_WITH_AS(s->step(), doctest::Contains("rejected 3 times"), SolverError);
+  const Particles& after = s->particles();
+  CHECK(s->time() == 0);
+  CHECK(s->steps() == 0);
+  bool same = true;
+  for (std::size_t i = 0; i < after.size(); ++i)
+    same = same && after.position[i] == before.position[i] && after.velocity[i] == before.velocity[i] &&
+           after.pressure[i] == before.pressure[i];
+  CHECK(same);
+}

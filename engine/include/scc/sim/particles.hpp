@@ -122,6 +122,10 @@ struct Particles {
   // Reorders every field: new index k holds the particle that was at order[k] (a permutation).
   void permute(std::span<const std::int32_t> order);
 
+  // Copies the fields of one role from `from` (same particle count) into this store; arrays keep
+  // their capacity, so a copy per step allocates nothing after the first.
+  void copy_fields(const Particles& from, FieldRole role);
+
   std::int64_t next_id = 0;  // the id the next appended particle gets
 };
 
