@@ -122,3 +122,51 @@ TEST_CASE("periodic wrap and minimum image") {
   CHECK(q.x() == doctest::Approx(1.75));
   CHECK(dom.delta(Vec3(0.1, 0, 0), Vec3(1.9, 0, 0)).x() == doctest::Approx(-0.2));
 }
+
+TEST_CASE("corrected gradient exact on linear fields on a disordered arrangement; plain MPS is not") {
+  for (int dim : {2, 3}) {
+    const double l0 = 1.0, re = 2.1;
+    auto pos = lattice(dim, dim == 2 ? 9 : 7, l0);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> jitter(-0.2, 0.2);
+    for (auto& x : pos) {
+      x.x() += jitter(rng);
+      x.y() += jitter(rng);
+      if (dim == 3) x.z() += jitter(rng);
+    }
+    const auto c = ideal_lattice(dim, l0, re, re);
+    Domain dom;
+    std::vector<std::uint8_t> yes(pos.size(), 1);
+    NeighbourList nl;
+    nl.build(pos, yes, yes, re, dom);
+    const Vec3 a(0.7, -1.3, dim == 3 ? 2.1 : 0.0);
+    std::vector<double> phi(pos.size());
+    std::vector<Vec3> u(pos.size());
+    const Mat3 A = (Mat3() << 1, 2, 3, -4, 5, 6, 7, -8, 9).finished();
+    for (std::size_t k = 0; k < pos.size(); ++k) {
+      phi[k] = 3.0 + a.dot(pos[k]);
+      u[k] = A * pos[k];
+      if (dim == 2) u[k].z() = 0;
+    }
+    const std::size_t i = pos.size() / 2;  // the middle particle
+    const Vec3 g = corrected_gradient(i, pos, phi, nl.of(i), re, c.n0_density, dim, dom, well_spread_pressure, all);
+    CHECK((g - a).norm() < 1e-10);
+    const Vec3 plain = gradient(i, pos, phi, phi[i], nl.of(i), re, c.n0_density, dim, dom, all);
+    CHECK((plain - a).norm() > 1e-3);  // the disorder shows in the plain operator
+    // Velocity gradient from the same moment matrix.
+    Mat3 S = Mat3::Zero();
+    MomentMatrix M;
+    for (auto j : nl.of(i)) {
+      const Vec3 r = dom.delta(pos[i], pos[j]);
+      const double d2 = r.squaredNorm();
+      const double w = weight(std::sqrt(d2), re);
+      if (w == 0) continue;
+      S += (w / d2) * (u[j] - u[i]) * r.transpose();
+      M.add(r, w / d2);
+    }
+    Mat3 expect = A;
+    if (dim == 2) expect.row(2).setZero(), expect.col(2).setZero();
+    const Mat3 G = corrected_velocity_gradient(S, M, c.n0_density, dim, well_spread_strain);
+    CHECK((G - expect).norm() < 1e-9);
+  }
+}

@@ -1,0 +1,114 @@
+// Stage: guards and checks. The collision guard (reads and writes the given positions and
+// velocities), the wall-surface guard (position, velocity) and the end-of-step check (reads the
+// state; throws NumericalError, which rejects the step).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "scc/core/error.hpp"
+#include "scc/mps/kernel.hpp"
+#include "scc/mps/operators.hpp"
+#include "sim/scene_impl.hpp"
+#include "stages/assembly.hpp"
+
+namespace scc {
+
+using mps::weight;
+using stages::is_boundary;
+using stages::to_eigen;
+
+// Pairs closer than collision_distance * l0 that still approach each other exchange momentum
+// (restitution e); boundary particles act as infinitely heavy. Each particle computes its own
+// change from the old velocities, so the result does not depend on the loop order.
+int Scene::Impl::collision_guard(double dt, std::vector<Vec3>& pos, std::vector<Vec3>& vel) {
+  const double dc = def.collision_distance * def.spacing;
+  if (dc <= 0) return 0;
+  const double e = def.collision_restitution;
+  const long n = static_cast<long>(p.size());
+  std::vector<Vec3> du(p.size(), Vec3::Zero());
+  int count = 0;
+#pragma omp parallel for schedule(static) reduction(+ : count)
+  for (long i = 0; i < n; ++i) {
+    if (p.kind[i] != ParticleKind::fluid) continue;
+    for (auto j : nbr.of(i)) {
+      const Vec3 r = domain.delta(pos[i], pos[j]);
+      const double d = r.norm();
+      double dcj = dc;
+      if (p.kind[j] != ParticleKind::fluid && walls[p.wall[j]].def.contact > 0)
+        dcj = def.collision_distance * walls[p.wall[j]].def.contact;
+      if (d >= dcj || d == 0) continue;
+      const Vec3 en = r / d;
+      const Vec3 uj = p.kind[j] == ParticleKind::fluid ? vel[j] : p.velocity[j];
+      const double vn = (vel[i] - uj).dot(en);
+      if (vn <= 0) continue;
+      double share = 1.0;
+      if (p.kind[j] == ParticleKind::fluid) {
+        share = p.density[j] / (p.density[i] + p.density[j]);
+        if (j > i) ++count;
+      } else {
+        ++count;
+      }
+      du[i] -= (1.0 + e) * share * vn * en;
+    }
+  }
+  if (count == 0) return 0;
+  for (long i = 0; i < n; ++i)
+    if (p.kind[i] == ParticleKind::fluid && du[i].squaredNorm() > 0) {
+      vel[i] += du[i];
+      pos[i] += dt * du[i];
+    }
+  return count;
+}
+
+// Fluid that came closer than 0.3 l0 to a fixed wall surface (through a gap between wall particles) is
+// put back there and loses the velocity component into the wall. The wall surface lies l0/2 in
+// front of the first-layer particles, along their normals.
+int Scene::Impl::surface_guard() {
+  const double l0 = def.spacing;
+  const double h_min = 0.3 * l0;
+  const long n = static_cast<long>(p.size());
+  int count = 0;
+#pragma omp parallel for schedule(static) reduction(+ : count)
+  for (long i = 0; i < n; ++i) {
+    if (p.kind[i] != ParticleKind::fluid) continue;
+    // Moving walls are left out: the edge of a lifting gate pushed fluid into the floor.
+    const std::int32_t jw = nearest_wall(i, [](const WallState& w) { return w.def.surface_guard && !w.motion; });
+    if (jw < 0) continue;
+    const Vec3& nrm = p.normal[jw];
+    const double h = domain.delta(p.position[jw], p.position[i]).dot(nrm) - 0.5 * l0;
+    if (h >= h_min) continue;
+    p.position[i] += (h_min - h) * nrm;
+    const double vn = (p.velocity[i] - p.velocity[jw]).dot(nrm);
+    if (vn < 0) p.velocity[i] -= vn * nrm;
+    ++count;
+  }
+  return count;
+}
+
+void Scene::Impl::check_state() const {
+  const double tol = 2 * def.spacing;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != ParticleKind::fluid) continue;
+    bool below = false;
+    if (const int k = outside_bounds(p.position[i], tol, below); k >= 0) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "step %ld (t = %.6g s): fluid particle %zu of material '%s' at ", clock.steps, clock.time, i,
+                    materials[p.material[i]].name.c_str());
+      throw NumericalError(std::string(buf) + format_vec(p.position[i]) +
+                           " has left the formwork (beyond the boundary particles on " + "xyz"[k] +
+                           (below ? " below " : " above ") + format_number(below ? bounds.lo[k] : bounds.hi[k]) +
+                           " m): it leaked through a wall or over its top; refine the spacing, raise the walls or lower courant");
+    }
+    const double s = p.velocity[i].norm();
+    if (!std::isfinite(s) || !p.position[i].allFinite() || s > def.max_speed) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "step %ld (t = %.6g s): fluid particle %zu of material '%s' at ", clock.steps, clock.time,
+                    i, materials[p.material[i]].name.c_str());
+      throw NumericalError(std::string(buf) + format_vec(p.position[i]) + " has velocity " + format_vec(p.velocity[i]) +
+                           (std::isfinite(s) ? " above max_speed" : " (not finite)") +
+                           "; the step is unstable: lower dt_max or courant, or check the material constants");
+    }
+  }
+}
+
+}  // namespace scc

@@ -1,0 +1,151 @@
+// Stage: free surface and the implicit PPE. Reads r_star, u_star, the predictor's gradient and
+// the old pressure (initial guess); writes number_density and surface (derived) and pressure
+// (state).
+#include <algorithm>
+#include <cmath>
+
+#include "scc/core/error.hpp"
+#include "scc/mps/kernel.hpp"
+#include "scc/mps/operators.hpp"
+#include "sim/scene_impl.hpp"
+#include "stages/assembly.hpp"
+
+namespace scc {
+
+using mps::weight;
+using stages::is_boundary;
+using stages::to_eigen;
+
+// Number density at the predicted positions and the free-surface flags: n* < beta n0 and fewer
+// than surface_count * N0 neighbours (the second test keeps interior particles with a momentary
+// low density from losing their pressure). Wall particles with no fluid within re_laplacian take
+// no part in the PPE (flagged as surface).
+void Scene::Impl::free_surface() {
+  const double re = def.re_density * def.spacing;
+  const double re_l = def.re_laplacian * def.spacing;
+  const double n0 = lc.n0_density;
+  const double beta = def.surface_beta;
+  const double cmin = def.surface_count * lc.count0;
+  const long n = static_cast<long>(p.size());
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    if (p.kind[i] == ParticleKind::dummy || !p.active[i]) {
+      p.surface[i] = 0;
+      p.number_density[i] = 0;
+      continue;
+    }
+    double nd = 0;
+    int cnt = 0;
+    bool fluid_near = p.kind[i] == ParticleKind::fluid;
+    for (auto j : nbr.of(i)) {
+      const double d = domain.delta(p.r_star[i], p.r_star[j]).norm();
+      const double w = weight(d, re);
+      if (w > 0) { nd += w; ++cnt; }
+      if (!fluid_near && p.kind[j] == ParticleKind::fluid && d < re_l) fluid_near = true;
+    }
+    p.number_density[i] = nd;
+    p.surface[i] = !fluid_near || (nd < beta * n0 && cnt < cmin);
+  }
+}
+
+// PPE with the mixed source of Tanaka and Masunaga (2010):
+//   (1/rho) lap p - alpha p / dt^2 = (1 - gamma) div u* / dt - gamma (n* - n0) / (n0 dt^2)
+// arithmetic-mean pair density, p = 0 on the free surface, wall particles as unknowns; for a
+// particle with a free-surface neighbour within re_density, n* - n0 is replaced by max(n* - n0, 0).
+void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
+  const double l0 = def.spacing;
+  const double re_l = def.re_laplacian * l0;
+  const double re_d = def.re_density * l0;
+  const double c = 2.0 * def.dim / (lc.lambda * lc.n0_laplacian);
+  const double gd = def.dim / lc.n0_density;
+  const double gamma = def.density_weight;
+  const double n0 = lc.n0_density;
+  const std::size_t n = p.size();
+  unknown.assign(n, -1);
+  std::vector<std::int32_t> rows;
+  int surface = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!p.active[i] || p.kind[i] == ParticleKind::dummy) continue;
+    if (p.surface[i]) { surface += p.kind[i] == ParticleKind::fluid; continue; }
+    unknown[i] = static_cast<std::int32_t>(rows.size());
+    rows.push_back(static_cast<std::int32_t>(i));
+  }
+  rep.surface_particles = surface;
+  const long m = static_cast<long>(rows.size());
+  if (m == 0) {
+    for (std::size_t i = 0; i < n; ++i) p.pressure[i] = 0;
+    return;
+  }
+  // With the pressure predictor the divergence is taken of u* + (dt/rho) grad p^n, the velocity
+  // without any pressure: the PPE stays memoryless (solves for the whole p^{n+1}).
+  const bool predictor = !grad_old.empty();
+  auto vel = [&](std::int32_t j) -> Vec3 {
+    if (p.kind[j] != ParticleKind::fluid) return p.velocity[j];
+    if (predictor) return p.u_star[j] + (dt / p.density[j]) * grad_old[j];
+    return p.u_star[j];
+  };
+  const std::vector<int> outer = row_offsets(rows, p.r_star, re_l);
+  std::vector<int> inner(outer[m]);
+  std::vector<double> val(outer[m]);
+  Eigen::MatrixXd B(m, 1), X(m, 1);
+  bool dirichlet = false;
+  const double alpha = def.compressibility / (dt * dt);
+#pragma omp parallel for schedule(static) reduction(|| : dirichlet)
+  for (long r = 0; r < m; ++r) {
+    const auto i = rows[r];
+    double diag = alpha;
+    double div = 0;
+    bool near_surface = false;
+    int at = outer[r];
+    int diag_at = -1;
+    for (auto j : nbr.of(i)) {
+      if (!p.active[j]) continue;
+      const Vec3 rij = domain.delta(p.r_star[i], p.r_star[j]);
+      const double d = rij.norm();
+      const double wd = weight(d, re_d);
+      if (wd > 0) {
+        div += (vel(j) - vel(i)).dot(rij) * wd / (d * d);
+        near_surface = near_surface || (p.surface[j] && p.kind[j] == ParticleKind::fluid);
+      }
+      if (p.kind[j] == ParticleKind::dummy) continue;
+      const double w = weight(d, re_l);
+      if (w == 0) continue;
+      const double a = c * w * 2.0 / (p.density[i] + p.density[j]);
+      diag += a;
+      if (unknown[j] >= 0) {
+        if (diag_at < 0 && j > i) diag_at = at++;
+        inner[at] = unknown[j];
+        val[at] = -a;
+        ++at;
+      } else {
+        dirichlet = true;  // neighbour on the free surface: p_j = 0
+      }
+    }
+    if (diag_at < 0) diag_at = at++;
+    inner[diag_at] = static_cast<int>(r);
+    val[diag_at] = diag;
+    div *= gd;
+    // Next to the free surface a low n* is the truncated neighbourhood, not an expansion: there
+    // only compression is corrected (else the term pulls the surface rows outwards for ever,
+    // docs/stability.md "no_flow").
+    double dn = p.number_density[i] - n0;
+    if (near_surface) dn = std::max(dn, 0.0);
+    const double src = (1.0 - gamma) * div / dt - gamma * dn / (n0 * dt * dt);
+    B(r, 0) = -src;
+    X(r, 0) = p.pressure[i];
+  }
+  solver::SparseMatrix A;
+  to_eigen(m, outer, inner, val, A);
+  if (!dirichlet && alpha == 0) {
+    // A closed, completely filled container: the pressure is fixed up to a constant. A tiny
+    // compressibility pins it without changing the solution noticeably.
+    const double eps = 1e-10 * A.diagonal().maxCoeff();
+    for (long r = 0; r < m; ++r) A.coeffRef(r, r) += eps;
+  }
+  const auto res = pressure_solver->solve(A, B, X, "pressure");
+  rep.pressure_iterations = res.iterations;
+  rep.pressure_residual = res.residual;
+  for (std::size_t i = 0; i < n; ++i) p.pressure[i] = unknown[i] >= 0 ? X(unknown[i], 0) : 0.0;
+}
+
+}  // namespace scc

@@ -1,0 +1,91 @@
+// Stage: rheology. Reads position, velocity, pressure (last step's, as normal stress),
+// shear_strain and restraint_strain; writes shear_rate, normal_stress, viscosity,
+// preyield_viscosity and branch (derived) and advances restraint_strain (state; Eq. 17). The laws
+// themselves live in engine/src/rheology/, one file per published method.
+#include <algorithm>
+#include <cmath>
+
+#include "scc/core/error.hpp"
+#include "scc/mps/kernel.hpp"
+#include "scc/mps/operators.hpp"
+#include "sim/scene_impl.hpp"
+#include "stages/assembly.hpp"
+
+namespace scc {
+
+using mps::weight;
+using stages::is_boundary;
+using stages::to_eigen;
+
+// Strain rate from the velocity gradient (corrective-matrix MPS gradient), normal stress from the
+// clamped, neighbour-averaged pressure, and the effective viscosity of each particle's law.
+void Scene::Impl::compute_rheology(double dt) {
+  const double re = def.re_density * def.spacing;
+  const int dim = def.dim;
+  const double n0 = lc.n0_density;
+  const long n = static_cast<long>(p.size());
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    if (p.kind[i] != ParticleKind::fluid) continue;
+    Mat3 S = Mat3::Zero();
+    mps::MomentMatrix M;
+    double sw = 0, swp = 0;
+    for (auto j : nbr.of(i)) {
+      if (is_boundary(p.kind[j]) && walls[p.wall[j]].def.slip != WallSlip::no_slip) continue;
+      const Vec3 r = domain.delta(p.position[i], p.position[j]);
+      const double d2 = r.squaredNorm();
+      const double w = weight(std::sqrt(d2), re);
+      if (w == 0) continue;
+      const Vec3 du = p.kind[j] == ParticleKind::fluid ? Vec3(p.velocity[j] - p.velocity[i])
+                                                       : Vec3(noslip_beta(i, j, r) * (p.velocity[j] - p.velocity[i]));
+      S += (w / d2) * du * r.transpose();
+      M.add(r, w / d2);
+      if (p.kind[j] == ParticleKind::fluid) {
+        sw += w;
+        swp += w * std::max(p.pressure[j], 0.0);
+      }
+    }
+    // Corrective matrix where the neighbourhood is not degenerate; plain MPS gradient otherwise.
+    const Mat3 G = mps::corrected_velocity_gradient(S, M, n0, dim, mps::well_spread_strain);
+    const Mat3 D = 0.5 * (G + G.transpose());
+    const double gd = std::sqrt(2.0 * D.cwiseProduct(D).sum());
+    p.shear_rate[i] = gd;
+    rheology::PointState st;
+    st.shear_rate = gd;
+    st.shear_strain = p.shear_strain[i];
+    if (need_normal_stress) {
+      st.normal_stress = (std::max(p.pressure[i], 0.0) + swp) / (1.0 + sw);
+      if (!restraints.empty()) st.normal_stress = std::max(0.0, st.normal_stress + restraint_stress(i, dt));
+      p.normal_stress[i] = st.normal_stress;
+    }
+    const auto r = rheology::evaluate(materials[p.material[i]].law, st);
+    p.viscosity[i] = r.viscosity;
+    p.preyield_viscosity[i] = r.preyield_viscosity;
+    p.branch[i] = static_cast<std::int8_t>(r.branch);
+  }
+}
+
+namespace {
+double distance_to_segment(const Vec3& x, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double t = std::clamp((x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return (x - (a + t * ab)).norm();
+}
+}  // namespace
+
+// The shear strain counts from the moment the particle enters the interval of a bar set and is
+// reset when it leaves; the stress acts only inside. With several sets the first that holds the
+// particle applies.
+double Scene::Impl::restraint_stress(std::size_t i, double dt) {
+  const Vec3& x = p.position[i];
+  for (const auto& r : restraints)
+    for (const auto& bar : r.bars)
+      if (distance_to_segment(x, bar.a, bar.b) < r.reach) {
+        p.restraint_strain[i] += p.shear_rate[i] * dt;
+        return rheology::restraint_stress(r.law, p.restraint_strain[i]);
+      }
+  p.restraint_strain[i] = 0;
+  return 0;
+}
+
+}  // namespace scc

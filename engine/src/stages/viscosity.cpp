@@ -1,0 +1,143 @@
+// Stage: implicit viscosity (I-MPS). Reads position, velocity, viscosity, density, body, the wall
+// poses and last step's pressure (the predictor); writes u_star (scratch) and the predictor's
+// gradient grad_old (scratch).
+#include <algorithm>
+#include <cmath>
+
+#include "scc/core/error.hpp"
+#include "scc/mps/kernel.hpp"
+#include "scc/mps/operators.hpp"
+#include "sim/scene_impl.hpp"
+#include "stages/assembly.hpp"
+
+namespace scc {
+
+using mps::weight;
+using stages::is_boundary;
+using stages::to_eigen;
+
+// (rho_i/dt)(u*_i - u_i) - [div(eta grad u*)]_i = rho_i (g + f) + slip forces; one matrix, three
+// right-hand sides. Harmonic-mean pair viscosity; boundary neighbours of no-slip walls carry the
+// wall velocity into the right-hand side; free-slip and Murata walls stay out of the Laplacian, a
+// Murata wall acting through its slip stress (Eq. 18) on the first fluid row instead.
+int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
+  const double l0 = def.spacing;
+  const double re = def.re_laplacian * l0;
+  const double c = 2.0 * def.dim / (lc.lambda * lc.n0_laplacian);
+  const std::size_t n = p.size();
+  unknown.assign(n, -1);
+  std::vector<std::int32_t> rows;
+  rows.reserve(fluid_count);
+  for (std::size_t i = 0; i < n; ++i)
+    if (p.kind[i] == ParticleKind::fluid) {
+      unknown[i] = static_cast<std::int32_t>(rows.size());
+      rows.push_back(static_cast<std::int32_t>(i));
+    }
+  const long m = static_cast<long>(rows.size());
+  const Vec3 accel = def.gravity + def.body_force;
+
+  // Nearest first-layer particle of a Murata wall, for the slip stress.
+  if (any_murata) {
+    slip_wall.assign(n, -1);
+#pragma omp parallel for schedule(static)
+    for (long r = 0; r < m; ++r) {
+      const auto i = rows[r];
+      slip_wall[i] = nearest_wall(i, [&](const WallState& w) { return w.def.slip == WallSlip::murata; });
+    }
+  }
+
+  // Pressure predictor: u* carries -(dt/rho) grad p^n, so that a resting, very viscous fluid is
+  // held by its pressure and not by viscous stresses at the walls (the splitting error of the plain
+  // scheme grows with dt eta / (rho L^2), docs/method.md). The PPE stays memoryless (it sees the
+  // velocity without this gradient), so p^n is fed back only through the viscous solve; to keep
+  // that loop from amplifying local pressure noise (seen at the L-box gate corner) the predictor
+  // takes the compressive part max(p, 0), the repulsive p_hat_min gradient, and at most
+  // 2 rho |g + f| of it (hydrostatic support needs rho |g + f|).
+  grad_old.clear();
+  if (def.incremental_pressure) {
+    grad_old.assign(n, Vec3::Zero());
+    std::vector<double> p_pos(n);
+    for (std::size_t i = 0; i < n; ++i) p_pos[i] = std::max(p.pressure[i], 0.0);
+#pragma omp parallel for schedule(static)
+    for (long r = 0; r < m; ++r) {
+      const auto i = rows[r];
+      Vec3 g = pressure_gradient(i, p.position, p_pos, p.body[i] < 0);
+      const double cap = 2.0 * p.density[i] * accel.norm();
+      if (g.norm() > cap) g *= cap > 0 ? cap / g.norm() : 0.0;  // no body force: no predictor
+      grad_old[i] = g;
+    }
+  }
+
+  const std::vector<int> outer = row_offsets(rows, p.position, re);
+  std::vector<int> inner(outer[m]);
+  std::vector<double> val(outer[m]);
+  Eigen::MatrixXd B(m, 3), X(m, 3);
+#pragma omp parallel for schedule(static)
+  for (long r = 0; r < m; ++r) {
+    const auto i = rows[r];
+    const double eta_i = p.viscosity[i];
+    double diag = p.density[i] / dt;
+    Vec3 rhs = p.density[i] * (p.velocity[i] / dt + accel);
+    if (!grad_old.empty()) rhs -= grad_old[i];
+    int at = outer[r];
+    int diag_at = -1;
+    for (auto j : nbr.of(i)) {
+      const double w = weight(domain.delta(p.position[i], p.position[j]).norm(), re);
+      if (unknown[j] >= 0) {
+        if (w == 0) continue;
+        if (diag_at < 0 && j > i) diag_at = at++;  // keep column indices sorted
+        // Members of rigid bodies count rigid_viscosity_factor times stiffer in the pair mean: the
+        // body does not deform within the step (else it flows like a drop and the PMS averaging
+        // after the step leaves it too little drag: a settling aggregate as viscous as its mortar
+        // sank 29 % too fast, docs/validation.md), and against fluid the harmonic mean then tends
+        // to 2 eta_fluid, the no-slip surface midway between the particles.
+        const double ei = p.body[i] >= 0 ? rigid_viscosity_factor * eta_i : eta_i;
+        const double ej = p.body[j] >= 0 ? rigid_viscosity_factor * p.viscosity[j] : p.viscosity[j];
+        const double eta_ij = 2.0 * ei * ej / (ei + ej);
+        const double a = c * eta_ij * w;
+        diag += a;
+        inner[at] = unknown[j];
+        val[at] = -a;
+        ++at;
+      } else if (w > 0 && is_boundary(p.kind[j]) && walls[p.wall[j]].def.slip == WallSlip::no_slip) {
+        const double a = c * eta_i * w * noslip_beta(i, j, domain.delta(p.position[i], p.position[j]));
+        diag += a;
+        rhs += a * p.velocity[j];
+      }
+    }
+    if (diag_at < 0) diag_at = at++;
+    if (any_murata && slip_wall[i] >= 0) {
+      const auto j = slip_wall[i];
+      const WallDef& wd = walls[p.wall[j]].def;
+      const Vec3& nrm = p.normal[j];
+      const Vec3 rel = p.velocity[i] - p.velocity[j];
+      const double v_t = (rel - rel.dot(nrm) * nrm).norm();
+      // Regularised Eq. 18, lagged coefficient, implicit in u*: below v_c it sticks.
+      const double v_c = 1e-4;  // m/s
+      const double k = (wd.slip_viscosity + wd.slip_yield / std::max(v_t, v_c)) / l0;
+      diag += k;
+      const Vec3 uw = p.velocity[j];
+      // The normal component is left free: its share of k carries the velocity the particle gets
+      // without the friction (explicit: old velocity, body force and the predictor's pressure).
+      Vec3 u_free = p.velocity[i] + dt * accel;
+      if (!grad_old.empty()) u_free -= (dt / p.density[i]) * grad_old[i];
+      rhs += k * (uw - uw.dot(nrm) * nrm + u_free.dot(nrm) * nrm);
+    }
+    inner[diag_at] = static_cast<int>(r);
+    val[diag_at] = diag;
+    B.row(r) = rhs.transpose();
+    X.row(r) = p.velocity[i].transpose();
+  }
+  solver::SparseMatrix A;
+  to_eigen(m, outer, inner, val, A);
+  const auto res = viscosity_solver->solve(A, B, X, "viscosity");
+  rep.viscosity_iterations = res.iterations;
+  rep.viscosity_residual = res.residual;
+  for (long r = 0; r < m; ++r) {
+    p.u_star[rows[r]] = X.row(r).transpose();
+    if (def.dim == 2) p.u_star[rows[r]].z() = 0;
+  }
+  return res.iterations;
+}
+
+}  // namespace scc
