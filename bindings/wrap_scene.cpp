@@ -214,7 +214,7 @@ int l_scene(lua_State* L) {
                    "collision_restitution", "density_weight", "compressibility", "pressure_solver",
                    "viscosity_solver", "preconditioner", "tolerance", "solver_tolerance",
                    "max_iterations", "solver_max_iterations", "periodic", "body_force", "max_speed",
-                   "threads", "incremental_pressure", "max_retries", "dt_growth"});
+                   "threads", "incremental_pressure", "max_retries", "dt_growth", "neighbour_skin"});
   SceneDef& d = scratch<SceneDef>(L);
   d.dim = static_cast<int>(get_integer(L, 1, fname, "dim", d.dim, Range::closed(2, 3)));
   d.spacing = get_number(L, 1, fname, "spacing", d.spacing, Range::positive());
@@ -227,6 +227,7 @@ int l_scene(lua_State* L) {
   d.courant = get_number(L, 1, fname, "courant", d.courant);
   d.dt_max = get_number(L, 1, fname, "dt_max", d.dt_max);
   d.dt_min = get_number(L, 1, fname, "dt_min", d.dt_min);
+  d.neighbour_skin = get_number(L, 1, fname, "neighbour_skin", d.neighbour_skin);
   d.max_retries = static_cast<int>(get_integer(L, 1, fname, "max_retries", d.max_retries));
   d.dt_growth = get_number(L, 1, fname, "dt_growth", d.dt_growth);
   d.collision_distance = get_number(L, 1, fname, "collision_distance", d.collision_distance);

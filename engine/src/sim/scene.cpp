@@ -39,6 +39,7 @@ Scene::Scene(const SceneDef& d) : impl_(std::make_unique<Impl>()) {
   check_positive("dt_max", d.dt_max);
   check_positive("dt_min", d.dt_min);
   if (d.dt_min > d.dt_max) throw ConfigError(expected("dt_min", "<= dt_max", d.dt_min));
+  check_range("neighbour_skin", d.neighbour_skin, 0, 2, false, false);
   check_range("max_retries", d.max_retries, 0, 20, false, false);
   check_range("dt_growth", d.dt_growth, 1, 10, false, false);
   check_range("collision_distance", d.collision_distance, 0, 1, false, true);

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "scc/core/error.hpp"
 #include "scc/mps/kernel.hpp"
 #include "scc/mps/neighbours.hpp"
 #include "scc/sim/scene.hpp"
@@ -67,6 +68,9 @@ struct Scene::Impl {
   mps::Domain domain;
   mps::LatticeConstants lc;
   mps::NeighbourList nbr;
+  bool lists_valid = false;           // false: rebuild the lists before the next use
+  long list_builds = 0;
+  double max_speed_start = 0;         // m/s, fluid and moving walls at the start of the step
   std::unique_ptr<solver::LinearSolver> pressure_solver, viscosity_solver;
   Clock clock;
   StepUndo undo;                      // the state before the step in progress
@@ -126,8 +130,10 @@ struct Scene::Impl {
   StepReport advance(double dt);  // one attempt at a step of dt; throws on failure
   void reject(const Error& e, double& dt, int& rejected);
   void update_walls(double t_new, double dt);
+  // Rebuilds the lists if needed (step_motion: the expected motion within the step, m); true if it did.
+  bool update_neighbours(double step_motion);
   std::vector<int> row_offsets(const std::vector<std::int32_t>& rows, const std::vector<Vec3>& pos, double re) const;
-  double choose_dt() const;
+  double choose_dt();  // also sets max_speed_start
   void compute_rheology(double dt);
   double restraint_stress(std::size_t i, double dt);  // Eq. 17 term; advances restraint_strain
   int solve_viscosity(double dt, StepReport& rep);

@@ -99,17 +99,7 @@ StepReport Scene::Impl::advance(double dt) {
   if (s.any_motion) s.update_walls(s.clock.time + dt, dt);  // fixed walls: no moving-wall stage
 
   const long n = static_cast<long>(s.p.size());
-  // Fluid particles get neighbour lists; wall particles only when fluid is within reach of them
-  // (walls far from the concrete take no part in the step).
-  std::vector<std::uint8_t> query(n), target(n), walls_near(n);
-  for (long i = 0; i < n; ++i) {
-    target[i] = s.p.active[i];
-    query[i] = s.p.active[i] && s.p.kind[i] == ParticleKind::fluid;
-    walls_near[i] = s.p.active[i] && s.p.kind[i] == ParticleKind::wall;
-  }
-  const double skin = 0;  // pairs that come within re during the step are left out (< 0.2 l0 motion)
-  const double radius = std::max(s.def.re_laplacian, s.def.re_density) * s.def.spacing + skin;
-  s.nbr.build(s.p.position, query, target, radius, s.domain, walls_near);
+  rep.neighbour_rebuild = s.update_neighbours(dt * s.max_speed_start);
   double t1 = omp_get_wtime();
   rep.t_neighbours = t1 - t0;
 

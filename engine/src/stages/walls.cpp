@@ -1,6 +1,7 @@
 // Stage: moving walls. Reads the clock and each wall's scripted motion; writes the walls' pose
 // (displacement, velocity: state), their particles' position and velocity, and `active` (a wall
-// particle inside its wall's hidden region takes no part in the step).
+// particle inside its wall's hidden region takes no part in the step; a change of it invalidates
+// the neighbour lists).
 
 #include "scc/core/error.hpp"
 #include "scc/mps/kernel.hpp"
@@ -34,7 +35,9 @@ void Scene::Impl::update_walls(double t_new, double dt) {
       if (hide) {
         const Vec3& x = p.position[i];
         const Aabb& b = w.def.hidden_region;
-        p.active[i] = !((x.array() >= b.lo.array()).all() && (x.array() <= b.hi.array()).all());
+        const std::uint8_t a = !((x.array() >= b.lo.array()).all() && (x.array() <= b.hi.array()).all());
+        if (a != p.active[i]) lists_valid = false;  // a wall particle hidden or shown
+        p.active[i] = a;
       }
     }
   }

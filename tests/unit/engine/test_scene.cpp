@@ -31,8 +31,10 @@ Tank make_tank(int nx, int ny, int wx, int wy, double l0) {
   return t;
 }
 
-std::unique_ptr<Scene> tank_scene(const rheology::Law& law, int threads = 1, int nx = 20, int ny = 10, int wx = 40) {
+std::unique_ptr<Scene> tank_scene(const rheology::Law& law, int threads = 1, int nx = 20, int ny = 10, int wx = 40,
+                                  double skin = 0.2) {
   SceneDef d;
+  d.neighbour_skin = skin;
   d.dim = 2;
   d.spacing = 0.01;
   d.gravity = Vec3(0, -9.81, 0);
@@ -94,6 +96,29 @@ TEST_CASE("the same scene with the same thread count runs bit-identically") {
   for (std::size_t i = 0; i < a->particles().size(); ++i)
     same = same && a->particles().position[i] == b->particles().position[i] &&
            a->particles().pressure[i] == b->particles().pressure[i];
+  CHECK(same);
+}
+
+TEST_CASE("neighbour lists with a skin change no result, only how often they are built") {
+  // A collapsing water column: particles move every step. Both skins hold every pair the step
+  // uses (the rebuild test counts the motion within the step), so the results agree bit for bit.
+  auto a = tank_scene(rheology::Newtonian{1e-2}, 1, 20, 10, 40, 0.4);
+  auto b = tank_scene(rheology::Newtonian{1e-2}, 1, 20, 10, 40, 1.0);
+  int builds_a = 0, builds_b = 0;
+  for (int k = 0; k < 40; ++k) {
+    builds_a += a->step().neighbour_rebuild;
+    builds_b += b->step().neighbour_rebuild;
+  }
+  CHECK(builds_b < builds_a);
+  CHECK(builds_a < 40);
+  bool same = true;
+  double moved = 0;
+  for (std::size_t i = 0; i < a->particles().size(); ++i) {
+    same = same && a->particles().position[i] == b->particles().position[i] &&
+           a->particles().pressure[i] == b->particles().pressure[i];
+    moved = std::max(moved, a->particles().velocity[i].norm());
+  }
+  CHECK(moved > 0.1);  // the column did collapse
   CHECK(same);
 }
 

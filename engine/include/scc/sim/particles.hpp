@@ -84,7 +84,8 @@ struct FieldInfo {
   X(double, density, 0.0, "kg/m^3", constant, never, plain, "fluid: material density; boundary: the PPE's wall density") \
   X(std::uint8_t, active, 1, "-", derived, never, plain, "0 for a wall particle hidden in its slot")               \
   X(Vec3, u_star, Vec3::Zero(), "m/s", scratch, never, plain, "velocity after the viscous step")                   \
-  X(Vec3, r_star, Vec3::Zero(), "m", scratch, never, plain, "predicted position")
+  X(Vec3, r_star, Vec3::Zero(), "m", scratch, never, plain, "predicted position")                                \
+  X(Vec3, x_list, Vec3::Zero(), "m", scratch, never, plain, "position when the neighbour lists were built")
 
 struct Particles {
 #define SCC_FIELD_MEMBER(type, name, init, unit, role, output, code, doc) std::vector<type> name;

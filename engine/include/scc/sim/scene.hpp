@@ -27,6 +27,8 @@ struct SceneDef {
   double courant = 0.2;         // dt <= courant * l0 / |u|max and <= courant sqrt(l0 / |g + f|), (0, 1]
   double dt_max = 1e-3;         // s, > 0
   double dt_min = 1e-7;         // s, a step below this stops the run with NumericalError
+  double neighbour_skin = 0.2;  // in l0: neighbour lists hold pairs within re + skin and are rebuilt
+                                // once a particle moved skin/2, [0, 2]
   int max_retries = 4;          // a failed step is retried with half the dt this many times, [0, 20]
   double dt_growth = 1.25;      // after a rejected step dt may grow by this factor per step, [1, 10]
   double collision_distance = 0.8;     // in l0, pairs closer than this are pushed apart, [0, 1)
@@ -111,6 +113,7 @@ struct StepReport {
   double pressure_residual = 0;
   int collisions = 0;     // pairs pushed apart by the collision guard + particles put back off a wall surface
   int surface_particles = 0;
+  bool neighbour_rebuild = false;  // the neighbour lists were rebuilt in this step
   int rejected = 0;       // attempts of this step rejected before it succeeded (dt halved each time)
   double max_speed = 0;   // m/s, fluid, after the step
   double kinetic_energy = 0;  // J (per metre depth in 2D)
