@@ -976,6 +976,7 @@ int scene_run(lua_State* L) {
   set_integer(L, "viscosity_iterations", r.viscosity_iterations);
   set_integer(L, "pressure_iterations", r.pressure_iterations);
   set_integer(L, "rejected", r.rejected);
+  set_integer(L, "neighbour_builds", r.neighbour_builds);
   set_number(L, "t_neighbours", r.t_neighbours);
   set_number(L, "t_rheology", r.t_rheology);
   set_number(L, "t_viscosity", r.t_viscosity);

@@ -157,4 +157,18 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
     }
 }
 
+void NeighbourList::drop_targets(std::span<const std::uint8_t> drop) {
+  const std::size_t n = offsets_.size() - 1;
+  std::int64_t out = 0;
+  std::int64_t begin = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int64_t end = offsets_[i + 1];
+    for (std::int64_t k = begin; k < end; ++k)
+      if (!drop[indices_[k]]) indices_[out++] = indices_[k];
+    begin = end;
+    offsets_[i + 1] = out;
+  }
+  indices_.resize(out);
+}
+
 }  // namespace scc::mps

@@ -88,6 +88,7 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step) {
       rep.viscosity_iterations += st.viscosity_iterations;
       rep.pressure_iterations += st.pressure_iterations;
       rep.rejected += st.rejected;
+      rep.neighbour_builds += st.neighbour_rebuild;
       rep.t_neighbours += st.t_neighbours;
       rep.t_rheology += st.t_rheology;
       rep.t_viscosity += st.t_viscosity;
@@ -137,8 +138,9 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step) {
     rep.output = writer->path();
   }
   if (d.progress)
-    std::fprintf(stderr, "done: t = %.4f s, %ld steps, wall %s, stop: %s\n", s.clock.time, rep.steps,
-                 hms(rep.wall_time).c_str(), rep.stop_reason.c_str());
+    std::fprintf(stderr, "done: t = %.4f s, %ld steps (%ld neighbour builds, %ld rejected), wall %s, stop: %s\n",
+                 s.clock.time, rep.steps, rep.neighbour_builds, rep.rejected, hms(rep.wall_time).c_str(),
+                 rep.stop_reason.c_str());
   return rep;
 }
 

@@ -69,6 +69,7 @@ struct Scene::Impl {
   mps::LatticeConstants lc;
   mps::NeighbourList nbr;
   bool lists_valid = false;           // false: rebuild the lists before the next use
+  bool lists_hidden = false;          // wall particles were hidden since the lists were made
   long list_builds = 0;
   double max_speed_start = 0;         // m/s, fluid and moving walls at the start of the step
   std::unique_ptr<solver::LinearSolver> pressure_solver, viscosity_solver;

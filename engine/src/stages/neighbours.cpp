@@ -6,8 +6,9 @@
 // within re_max at the present positions is still in them (two particles close in by at most
 // skin). The step also uses the predicted positions r* = x + dt u*, so the test adds the motion
 // expected within the step, dt |u|max (old velocities): the lists are rebuilt when
-// 2 (max |x - x_list| + dt |u|max) > skin, when a wall particle was hidden or shown, or when the
-// particles were added, removed or reordered. Every operator tests the distance of each pair
+// 2 (max |x - x_list| + dt |u|max) > skin, when a wall particle was shown, or when the particles
+// were added, removed or reordered; a wall particle hidden in its slot (the lifting L-box gate) is
+// only dropped from the lists. Every operator tests the distance of each pair
 // itself, so a longer list changes no result, only the cost; with skin = 0 (rebuilt every step
 // at the step's start) pairs that come within re during the step are missed at r*.
 #include <omp.h>
@@ -26,7 +27,15 @@ bool Scene::Impl::update_neighbours(double step_motion) {
 #pragma omp parallel for schedule(static) reduction(max : worst)
     for (long i = 0; i < n; ++i)
       if (p.active[i]) worst = std::max(worst, domain.delta(p.x_list[i], p.position[i]).squaredNorm());
-    if (2.0 * (std::sqrt(worst) + step_motion) <= skin) return false;
+    if (2.0 * (std::sqrt(worst) + step_motion) <= skin) {
+      if (lists_hidden) {
+        std::vector<std::uint8_t> hidden(n);
+        for (long i = 0; i < n; ++i) hidden[i] = !p.active[i];
+        nbr.drop_targets(hidden);
+        lists_hidden = false;
+      }
+      return false;
+    }
   }
   // Fluid particles get neighbour lists; wall particles only when fluid is within reach of them
   // (walls far from the concrete take no part in the step).
@@ -40,6 +49,7 @@ bool Scene::Impl::update_neighbours(double step_motion) {
   nbr.build(p.position, query, target, radius, domain, walls_near);
   p.x_list = p.position;
   lists_valid = true;
+  lists_hidden = false;
   ++list_builds;
   return true;
 }

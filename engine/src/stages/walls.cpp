@@ -1,7 +1,7 @@
 // Stage: moving walls. Reads the clock and each wall's scripted motion; writes the walls' pose
 // (displacement, velocity: state), their particles' position and velocity, and `active` (a wall
 // particle inside its wall's hidden region takes no part in the step; a change of it invalidates
-// the neighbour lists).
+// the neighbour lists: a shown particle makes them be rebuilt, a hidden one is dropped from them).
 
 #include "scc/core/error.hpp"
 #include "scc/mps/kernel.hpp"
@@ -36,7 +36,8 @@ void Scene::Impl::update_walls(double t_new, double dt) {
         const Vec3& x = p.position[i];
         const Aabb& b = w.def.hidden_region;
         const std::uint8_t a = !((x.array() >= b.lo.array()).all() && (x.array() <= b.hi.array()).all());
-        if (a != p.active[i]) lists_valid = false;  // a wall particle hidden or shown
+        if (a && !p.active[i]) lists_valid = false;  // shown: the lists must be searched anew
+        if (!a && p.active[i]) lists_hidden = true;  // hidden: dropped from the lists
         p.active[i] = a;
       }
     }

@@ -26,6 +26,9 @@ class NeighbourList {
     return {indices_.data() + offsets_[i], indices_.data() + offsets_[i + 1]};
   }
   std::size_t pairs() const { return indices_.size(); }
+  // Drops every entry j with drop[j] != 0 from every list, keeping the order (one pass over the
+  // pairs, no search): for particles that left the scene's active set since the build.
+  void drop_targets(std::span<const std::uint8_t> drop);
 
  private:
   std::vector<std::int64_t> offsets_;

@@ -144,6 +144,7 @@ struct RunReport {
   std::string output;      // HDF5 path written, if any
   long viscosity_iterations = 0, pressure_iterations = 0;  // totals
   long rejected = 0;       // step attempts rejected and retried with a smaller dt
+  long neighbour_builds = 0;  // steps that rebuilt the neighbour lists
   double t_neighbours = 0, t_rheology = 0, t_viscosity = 0, t_pressure = 0, t_other = 0;
 };
 
