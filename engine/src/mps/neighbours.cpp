@@ -113,8 +113,13 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
   nthreads = omp_get_max_threads();
 #endif
   const std::size_t chunk = (n + nthreads - 1) / nthreads;
-  std::vector<std::vector<std::int32_t>> buf(nthreads);
-  std::vector<std::int64_t> count(n, 0), start(n, 0);
+  // Scratch kept between builds (a fresh allocation of this size is a page fault per 4 kB).
+  auto& buf = buf_;
+  buf.resize(nthreads);
+  auto& count = count_;
+  auto& start = start_;
+  count.assign(n, 0);
+  start.assign(n, 0);
   auto pass = [&](const std::uint8_t* mask) {
 #pragma omp parallel num_threads(nthreads)
     {

@@ -11,6 +11,7 @@
 #include "scc/mps/neighbours.hpp"
 #include "scc/sim/scene.hpp"
 #include "scc/solver/linear_solver.hpp"
+#include "stages/assembly.hpp"
 
 namespace scc {
 
@@ -89,6 +90,7 @@ struct Scene::Impl {
   std::vector<std::int32_t> unknown;  // particle -> unknown index, -1 if none
   std::vector<std::int32_t> slip_wall;  // fluid particle -> nearest murata wall particle, -1 if none
   std::vector<Vec3> grad_old;           // pressure predictor: grad p^n at r^n (empty: plain scheme)
+  LinearSystem viscosity_system, pressure_system;
 
   void check_not_initialized(const char* what) const;
   // The nearest first-layer particle within 1.5 l0 of fluid particle i whose wall passes `accept`,
@@ -133,7 +135,7 @@ struct Scene::Impl {
   void update_walls(double t_new, double dt);
   // Rebuilds the lists if needed (step_motion: the expected motion within the step, m); true if it did.
   bool update_neighbours(double step_motion);
-  std::vector<int> row_offsets(const std::vector<std::int32_t>& rows, const std::vector<Vec3>& pos, double re) const;
+  void begin_system(LinearSystem& sys, const std::vector<Vec3>& pos, double re, int rhs) const;
   double choose_dt();  // also sets max_speed_start
   void compute_rheology(double dt);
   double restraint_stress(std::size_t i, double dt);  // Eq. 17 term; advances restraint_strain

@@ -20,7 +20,6 @@ namespace scc {
 
 using mps::weight;
 using stages::is_boundary;
-using stages::to_eigen;
 
 void Scene::Impl::save_state(StepUndo& u) const {
   u.p.copy_fields(p, FieldRole::state);

@@ -6,12 +6,19 @@
 #include "scc/solver/linear_solver.hpp"
 #include "scc/core/types.hpp"
 
+namespace scc {
+
+// One linear system of the step and its buffers, kept from step to step.
+struct LinearSystem {
+  std::vector<std::int32_t> rows;  // unknown r -> particle
+  solver::SparseMatrix A;          // row-major CSR, sorted columns, diagonal present
+  Eigen::MatrixXd B, X;            // right-hand sides and solutions (initial guess on entry)
+};
+
+}  // namespace scc
+
 namespace scc::stages {
 
 inline bool is_boundary(ParticleKind k) { return k != ParticleKind::fluid; }
-
-// Copy a CSR assembled in plain arrays into an Eigen row-major matrix (inner indices sorted).
-void to_eigen(std::size_t n, const std::vector<int>& outer, const std::vector<int>& inner,
-              const std::vector<double>& val, solver::SparseMatrix& A);
 
 }  // namespace scc::stages

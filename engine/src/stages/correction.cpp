@@ -13,7 +13,6 @@ namespace scc {
 
 using mps::weight;
 using stages::is_boundary;
-using stages::to_eigen;
 
 // u = u* - (dt / rho_i) grad p; r = r* + dt (u - u*). The gradient (docs/method.md, step 9):
 // where particle i is not next to the free surface and its neighbourhood is well spread, the

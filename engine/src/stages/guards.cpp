@@ -15,7 +15,6 @@ namespace scc {
 
 using mps::weight;
 using stages::is_boundary;
-using stages::to_eigen;
 
 // Pairs closer than collision_distance * l0 that still approach each other exchange momentum
 // (restitution e); boundary particles act as infinitely heavy. Each particle computes its own

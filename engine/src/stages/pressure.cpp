@@ -14,7 +14,6 @@ namespace scc {
 
 using mps::weight;
 using stages::is_boundary;
-using stages::to_eigen;
 
 // Number density at the predicted positions and the free-surface flags: n* < beta n0 and fewer
 // than surface_count * N0 neighbours (the second test keeps interior particles with a momentary
@@ -62,7 +61,8 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
   const double n0 = lc.n0_density;
   const std::size_t n = p.size();
   unknown.assign(n, -1);
-  std::vector<std::int32_t> rows;
+  std::vector<std::int32_t>& rows = pressure_system.rows;
+  rows.clear();
   int surface = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!p.active[i] || p.kind[i] == ParticleKind::dummy) continue;
@@ -84,10 +84,13 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
     if (predictor) return p.u_star[j] + (dt / p.density[j]) * grad_old[j];
     return p.u_star[j];
   };
-  const std::vector<int> outer = row_offsets(rows, p.r_star, re_l);
-  std::vector<int> inner(outer[m]);
-  std::vector<double> val(outer[m]);
-  Eigen::MatrixXd B(m, 1), X(m, 1);
+  LinearSystem& sys = pressure_system;
+  begin_system(sys, p.r_star, re_l, 1);
+  const int* outer = sys.A.outerIndexPtr();
+  int* inner = sys.A.innerIndexPtr();
+  double* val = sys.A.valuePtr();
+  Eigen::MatrixXd& B = sys.B;
+  Eigen::MatrixXd& X = sys.X;
   bool dirichlet = false;
   const double alpha = def.compressibility / (dt * dt);
 #pragma omp parallel for schedule(static) reduction(|| : dirichlet)
@@ -134,8 +137,7 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
     B(r, 0) = -src;
     X(r, 0) = p.pressure[i];
   }
-  solver::SparseMatrix A;
-  to_eigen(m, outer, inner, val, A);
+  solver::SparseMatrix& A = sys.A;
   if (!dirichlet && alpha == 0) {
     // A closed, completely filled container: the pressure is fixed up to a constant. A tiny
     // compressibility pins it without changing the solution noticeably.

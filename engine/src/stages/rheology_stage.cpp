@@ -15,7 +15,6 @@ namespace scc {
 
 using mps::weight;
 using stages::is_boundary;
-using stages::to_eigen;
 
 // Strain rate from the velocity gradient (corrective-matrix MPS gradient), normal stress from the
 // clamped, neighbour-averaged pressure, and the effective viscosity of each particle's law.

@@ -14,7 +14,6 @@ namespace scc {
 
 using mps::weight;
 using stages::is_boundary;
-using stages::to_eigen;
 
 double Scene::Impl::choose_dt() {
   double umax = 0;

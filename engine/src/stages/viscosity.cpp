@@ -14,7 +14,6 @@ namespace scc {
 
 using mps::weight;
 using stages::is_boundary;
-using stages::to_eigen;
 
 // (rho_i/dt)(u*_i - u_i) - [div(eta grad u*)]_i = rho_i (g + f) + slip forces; one matrix, three
 // right-hand sides. Harmonic-mean pair viscosity; boundary neighbours of no-slip walls carry the
@@ -26,7 +25,8 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
   const double c = 2.0 * def.dim / (lc.lambda * lc.n0_laplacian);
   const std::size_t n = p.size();
   unknown.assign(n, -1);
-  std::vector<std::int32_t> rows;
+  std::vector<std::int32_t>& rows = viscosity_system.rows;
+  rows.clear();
   rows.reserve(fluid_count);
   for (std::size_t i = 0; i < n; ++i)
     if (p.kind[i] == ParticleKind::fluid) {
@@ -68,10 +68,13 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
     }
   }
 
-  const std::vector<int> outer = row_offsets(rows, p.position, re);
-  std::vector<int> inner(outer[m]);
-  std::vector<double> val(outer[m]);
-  Eigen::MatrixXd B(m, 3), X(m, 3);
+  LinearSystem& sys = viscosity_system;
+  begin_system(sys, p.position, re, 3);
+  const int* outer = sys.A.outerIndexPtr();
+  int* inner = sys.A.innerIndexPtr();
+  double* val = sys.A.valuePtr();
+  Eigen::MatrixXd& B = sys.B;
+  Eigen::MatrixXd& X = sys.X;
 #pragma omp parallel for schedule(static)
   for (long r = 0; r < m; ++r) {
     const auto i = rows[r];
@@ -128,8 +131,7 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
     B.row(r) = rhs.transpose();
     X.row(r) = p.velocity[i].transpose();
   }
-  solver::SparseMatrix A;
-  to_eigen(m, outer, inner, val, A);
+  solver::SparseMatrix& A = sys.A;
   const auto res = viscosity_solver->solve(A, B, X, "viscosity");
   rep.viscosity_iterations = res.iterations;
   rep.viscosity_residual = res.residual;

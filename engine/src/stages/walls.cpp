@@ -13,7 +13,6 @@ namespace scc {
 
 using mps::weight;
 using stages::is_boundary;
-using stages::to_eigen;
 
 void Scene::Impl::update_walls(double t_new, double dt) {
   for (auto& w : walls) {

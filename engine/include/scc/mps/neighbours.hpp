@@ -35,6 +35,8 @@ class NeighbourList {
   std::vector<std::int32_t> indices_;
   // cell list scratch
   std::vector<std::int32_t> cell_of_, cell_start_, sorted_;
+  std::vector<std::vector<std::int32_t>> buf_;  // per-thread lists during a build
+  std::vector<std::int64_t> count_, start_;
 };
 
 }  // namespace scc::mps
