@@ -1,5 +1,6 @@
 // The run loop: steps until a stop rule holds, writes frames on schedule, prints progress.
 #include <omp.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -77,7 +78,11 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step) {
   }
   double last_frame = s.clock.time;
   double next_frame = s.clock.time + d.output_every;
-  double next_progress = wall0 + d.progress_every;
+  // On a terminal the progress line is rewritten in place every progress_every seconds; into a file
+  // or a pipe a line is written at most every 10 s of wall time (a long run's log stays readable).
+  const bool tty = isatty(fileno(stderr)) != 0;
+  const double progress_every = tty ? d.progress_every : std::max(d.progress_every, 10.0);
+  double next_progress = wall0 + progress_every;
   const double t_start = s.clock.time;
   const long step0 = s.clock.steps;
   try {
@@ -106,10 +111,13 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step) {
         const double left = done > 0 ? (now - wall0) * (1 - done) / done : NAN;
         char rej[48] = "";
         if (rep.rejected > 0) std::snprintf(rej, sizeof rej, "  rejected %ld", rep.rejected);
-        std::fprintf(stderr, "t = %.4f / %.4g s  step %ld  dt %.2e s  |u|max %.3g m/s  iter v/p %d/%d%s  wall %s  left %s%s\n",
-                     s.clock.time, d.t_end, s.clock.steps, st.dt, st.max_speed, st.viscosity_iterations, st.pressure_iterations,
-                     rej, hms(now - wall0).c_str(), hms(left).c_str(), d.stop == "rest" ? " (or at rest)" : "");
-        next_progress = now + d.progress_every;
+        std::fprintf(stderr, "%st = %.4f / %.4g s  step %ld  dt %.2e s  |u|max %.3g m/s  iter v/p %d/%d%s  wall %s  left %s%s%s",
+                     tty ? "\r\033[K" : "", s.clock.time, d.t_end, s.clock.steps, st.dt, st.max_speed,
+                     st.viscosity_iterations, st.pressure_iterations, rej, hms(now - wall0).c_str(), hms(left).c_str(),
+                     d.stop == "rest" ? " (or at rest)" : "", tty ? "" : "\n");
+        std::fflush(stderr);
+        s.progress_line_open = tty;
+        next_progress = now + progress_every;
       }
       if (!go_on) { rep.stop_reason = "callback"; break; }
       if (d.stop == "rest" && s.clock.time >= d.rest_min_time) {
@@ -119,6 +127,8 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step) {
       }
     }
   } catch (const std::exception& e) {
+    if (s.progress_line_open) std::fputc('\n', stderr);
+    s.progress_line_open = false;
     if (writer) {
       writer->set_attribute("status", std::string("error: ") + e.what());
       writer->close(omp_get_wtime() - wall0);
@@ -137,6 +147,8 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step) {
     rep.frames = writer->frames();
     rep.output = writer->path();
   }
+  if (s.progress_line_open) std::fputc('\n', stderr);
+  s.progress_line_open = false;
   if (d.progress)
     std::fprintf(stderr, "done: t = %.4f s, %ld steps (%ld neighbour builds, %ld rejected), wall %s, stop: %s\n",
                  s.clock.time, rep.steps, rep.neighbour_builds, rep.rejected, hms(rep.wall_time).c_str(),

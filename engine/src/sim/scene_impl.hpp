@@ -77,6 +77,7 @@ struct Scene::Impl {
   Clock clock;
   StepUndo undo;                      // the state before the step in progress
   bool progress_warnings = true;      // rejected steps reported on stderr
+  bool progress_line_open = false;    // a progress line rewritten in place is on the terminal
   bool initialized = false;
   double wall_density = 1000;         // density assigned to boundary particles in the PPE
   bool has_bounds = false;            // fluid must stay within the boundary particles' bounds

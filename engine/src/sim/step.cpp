@@ -84,9 +84,12 @@ void Scene::Impl::reject(const Error& e, double& dt, int& rejected) {
     throw NumericalError(e.what() + note);
   }
   ++rejected;
-  if (progress_warnings)
+  if (progress_warnings) {
+    if (progress_line_open) std::fputc('\n', stderr);
+    progress_line_open = false;
     std::fprintf(stderr, "step %ld rejected at t = %.6g s with dt = %.3g s (%s); retrying with dt = %.3g s\n",
                  clock.steps + 1, clock.time, dt, e.what(), next);
+  }
   dt = next;
   clock.dt_limit = next;
 }
