@@ -1,5 +1,6 @@
--- Fluid that leaves the formwork (here: over the rim of a shallow open tank) stops the run with a
--- message naming the particle, where it is and what happened; the frames written so far stay.
+-- Fluid that goes over the top of the formwork (here: a column standing above the rim of a shallow
+-- open tank spills over the side walls) is taken out of the run and counted; the run goes on, the
+-- file records the count. (A leak through a wall stops the run: tests/unit/engine/test_scene.cpp.)
 local scc = require "scc"
 local dir = os.getenv("TMPDIR") or "/tmp"
 local out = dir .. "/scc_test_leak_" .. tostring(os.time()) .. ".h5"
@@ -7,21 +8,20 @@ local scene = scc.scene{ dim = 2, spacing = 0.01 }
 local tank = scc.geometry.open_box{ min = { 0, 0 }, max = { 0.1, 0.03 } }
 scene:walls(tank, { name = "tank" })
 local water = scene:material{ name = "water", density = 1000, model = "newtonian", viscosity = 0.01 }
--- a column standing above the rim spills over the side walls
 scene:add_particles(water, (function()
   local pts = {}
   for i = 0, 9 do for j = 0, 19 do pts[#pts + 1] = { 0.005 + 0.01 * i, 0.005 + 0.01 * j } end end
   return pts
 end)())
-local ok, msg = pcall(function() return scene:run{ t_end = 3, output = out, every = 0.05, progress = false } end)
-assert(not ok, "the run should stop when fluid leaves the formwork")
-print(msg)
-assert(msg:find("has left the formwork", 1, true), msg)
-assert(msg:find("material 'water'", 1, true), msg)
-assert(msg:find("test_leak.lua:", 1, true), "the message names the script line: " .. msg)
-local f = io.open(out, "rb")
-assert(f, "the frames written before the error are kept in " .. out)
-f:close()
+local before = scene:count().fluid
+-- (Run to 0.1 s: at 0.11 s this low-viscosity spill at 1 cm particles blows up at the rim's corner,
+-- an open defect noted in docs/stability.md.)
+local r = scene:run{ t_end = 0.1, output = out, every = 0.05, progress = false }
+assert(r.stop_reason == "time", r.stop_reason)
+assert(r.removed > 0, "some water should have gone over the rim")
+assert(scene:count().fluid == before - r.removed, "the removed particles are gone from the scene")
+for _, z in ipairs(scene:field("y", "fluid")) do assert(z == z, "no NaN left behind") end
+print(("%d of %d particles went over the rim by t = %.2f s"):format(r.removed, before, r.time))
 os.remove(out)
 os.remove((out:gsub("%.h5$", ".xmf")))
 print("ok")

@@ -94,6 +94,7 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step) {
       rep.pressure_iterations += st.pressure_iterations;
       rep.rejected += st.rejected;
       rep.neighbour_builds += st.neighbour_rebuild;
+      rep.removed += st.removed;
       rep.t_neighbours += st.t_neighbours;
       rep.t_rheology += st.t_rheology;
       rep.t_viscosity += st.t_viscosity;
@@ -143,16 +144,21 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step) {
     if (writer->frames() == 0 || s.clock.time > last_frame) write_frame(*writer, *this, s.need_rheology);
     writer->set_attribute("status", "finished: " + rep.stop_reason);
     writer->set_attribute("steps", double(rep.steps));
+    writer->set_attribute("removed_particles", double(s.removed_count));
+    writer->set_attribute("removed_volume_m3", s.removed_volume);
     writer->close(rep.wall_time);
     rep.frames = writer->frames();
     rep.output = writer->path();
   }
   if (s.progress_line_open) std::fputc('\n', stderr);
   s.progress_line_open = false;
-  if (d.progress)
-    std::fprintf(stderr, "done: t = %.4f s, %ld steps (%ld neighbour builds, %ld rejected), wall %s, stop: %s\n",
-                 s.clock.time, rep.steps, rep.neighbour_builds, rep.rejected, hms(rep.wall_time).c_str(),
+  if (d.progress) {
+    char removed[96] = "";
+    if (rep.removed > 0) std::snprintf(removed, sizeof removed, ", %ld particles went over the top", rep.removed);
+    std::fprintf(stderr, "done: t = %.4f s, %ld steps (%ld neighbour builds, %ld rejected%s), wall %s, stop: %s\n",
+                 s.clock.time, rep.steps, rep.neighbour_builds, rep.rejected, removed, hms(rep.wall_time).c_str(),
                  rep.stop_reason.c_str());
+  }
   return rep;
 }
 

@@ -92,6 +92,9 @@ struct Scene::Impl {
   std::vector<std::int32_t> slip_wall;  // fluid particle -> nearest murata wall particle, -1 if none
   std::vector<Vec3> grad_old;           // pressure predictor: grad p^n at r^n (empty: plain scheme)
   LinearSystem viscosity_system, pressure_system;
+  std::vector<std::int32_t> escaped;    // fluid that went over the top of the formwork this step
+  long removed_count = 0;               // fluid particles taken out of the run (splashed out)
+  double removed_volume = 0;            // m^3 (per metre in 2D)
 
   void check_not_initialized(const char* what) const;
   // The nearest first-layer particle within 1.5 l0 of fluid particle i whose wall passes `accept`,
@@ -149,7 +152,9 @@ struct Scene::Impl {
   // p_hat = min of the neighbourhood pressure (repulsive) or p_i (plain MPS gradient)
   Vec3 pressure_gradient(std::size_t i, const std::vector<Vec3>& pos, const std::vector<double>& pr,
                          bool repulsive = true) const;
-  void check_state() const;
+  void check_state();  // throws NumericalError; marks particles that splashed out in `escaped`
+  bool over_wall_top(std::size_t i) const;
+  void remove_escaped(StepReport& rep);
   void init_bodies();            // centres, offsets and inertia from the initial positions
   void init_body(RigidBody& b);
   void move_bodies(double dt);   // PMS: rigid motion from the members' momentum

@@ -60,6 +60,7 @@ StepReport Scene::step() {
   while (true) {
     try {
       StepReport rep = s.advance(dt);
+      s.remove_escaped(rep);
       rep.rejected = rejected;
       s.clock.rejected += rejected;
       s.clock.dt_limit = std::min(s.def.dt_max, s.clock.dt_limit * s.def.dt_growth);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "scc/core/error.hpp"
 #include "scc/mps/kernel.hpp"
@@ -84,20 +85,32 @@ int Scene::Impl::surface_guard() {
   return count;
 }
 
-void Scene::Impl::check_state() const {
+// A fluid particle that has passed the outermost boundary particles on a side axis went over the
+// top of the wall it crossed (a splash, or a spill over a rim) if it is at most l0 below the
+// highest boundary particle within 3 l0 of its vertical line: the wall occupies that band up to its
+// top, so to be beyond it lower down the particle must have gone through it. A splash is taken out
+// of the run after the step (`escaped`); a leak through a wall is a fault.
+bool Scene::Impl::over_wall_top(std::size_t i) const {
+  const int up = def.dim - 1;
+  const double reach2 = 9 * def.spacing * def.spacing;
+  const Vec3& x = p.position[i];
+  double top = -std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < p.size(); ++j) {
+    if (p.kind[j] == ParticleKind::fluid) continue;
+    Vec3 d = domain.delta(x, p.position[j]);
+    d[up] = 0;
+    if (d.squaredNorm() < reach2) top = std::max(top, p.position[j][up]);
+  }
+  // No boundary particle near: it jumped far in one step, which no splash does.
+  return std::isfinite(top) && x[up] >= top - def.spacing;
+}
+
+void Scene::Impl::check_state() {
   const double tol = 2 * def.spacing;
+  const int up = def.dim - 1;
+  escaped.clear();
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
-    bool below = false;
-    if (const int k = outside_bounds(p.position[i], tol, below); k >= 0) {
-      char buf[200];
-      std::snprintf(buf, sizeof buf, "step %ld (t = %.6g s): fluid particle %zu of material '%s' at ", clock.steps, clock.time, i,
-                    materials[p.material[i]].name.c_str());
-      throw NumericalError(std::string(buf) + format_vec(p.position[i]) +
-                           " has left the formwork (beyond the boundary particles on " + "xyz"[k] +
-                           (below ? " below " : " above ") + format_number(below ? bounds.lo[k] : bounds.hi[k]) +
-                           " m): it leaked through a wall or over its top; refine the spacing, raise the walls or lower courant");
-    }
     const double s = p.velocity[i].norm();
     if (!std::isfinite(s) || !p.position[i].allFinite() || s > def.max_speed) {
       char buf[160];
@@ -107,7 +120,53 @@ void Scene::Impl::check_state() const {
                            (std::isfinite(s) ? " above max_speed" : " (not finite)") +
                            "; the step is unstable: lower dt_max or courant, or check the material constants");
     }
+    bool below = false;
+    // Just beyond the outermost boundary particles on a side: a splash over the top, or a leak.
+    if (const int k = outside_bounds(p.position[i], 0.0, below); k >= 0 && k != up && p.body[i] < 0 &&
+                                                                 over_wall_top(i)) {
+      escaped.push_back(static_cast<std::int32_t>(i));
+      continue;
+    }
+    if (const int k = outside_bounds(p.position[i], tol, below); k >= 0) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "step %ld (t = %.6g s): fluid particle %zu of material '%s' at ", clock.steps, clock.time, i,
+                    materials[p.material[i]].name.c_str());
+      throw NumericalError(std::string(buf) + format_vec(p.position[i]) +
+                           " has left the formwork (beyond the boundary particles on " + "xyz"[k] +
+                           (below ? " below " : " above ") + format_number(below ? bounds.lo[k] : bounds.hi[k]) +
+                           " m): it leaked through a wall; refine the spacing, thicken the walls or lower courant");
+    }
   }
+}
+
+// Takes the particles marked in `escaped` out of the run: every field follows (Particles::erase),
+// walls and bodies keep their members by the new indices, the lists are rebuilt next step.
+void Scene::Impl::remove_escaped(StepReport& rep) {
+  if (escaped.empty()) return;
+  std::vector<std::uint8_t> mask(p.size(), 0);
+  const double vol = std::pow(def.spacing, def.dim);
+  for (auto i : escaped) {
+    mask[i] = 1;
+    removed_volume += vol;
+    if (removed_count == 0 && progress_warnings) {
+      if (progress_line_open) std::fputc('\n', stderr);
+      progress_line_open = false;
+      std::fprintf(stderr, "note: step %ld (t = %.6g s): fluid particle %lld of material '%s' went over the top of the "
+                   "formwork at %s and is taken out of the run (later ones are counted, not reported)\n",
+                   clock.steps, clock.time, static_cast<long long>(p.id[i]), materials[p.material[i]].name.c_str(),
+                   format_vec(p.position[i]).c_str());
+    }
+    ++removed_count;
+  }
+  const auto map = p.erase(mask);
+  for (auto& w : walls)
+    for (auto& m : w.members) m = map[m];
+  for (auto& b : bodies)
+    for (auto& m : b.members) m = map[m];
+  fluid_count -= static_cast<long>(escaped.size());
+  rep.removed = static_cast<int>(escaped.size());
+  escaped.clear();
+  lists_valid = false;
 }
 
 }  // namespace scc

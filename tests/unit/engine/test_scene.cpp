@@ -374,3 +374,4 @@ TEST_CASE("a rejected step leaves the state as it was") {
            after.pressure[i] == before.pressure[i];
   CHECK(same);
 }
+

@@ -114,6 +114,7 @@ struct StepReport {
   int collisions = 0;     // pairs pushed apart by the collision guard + particles put back off a wall surface
   int surface_particles = 0;
   bool neighbour_rebuild = false;  // the neighbour lists were rebuilt in this step
+  int removed = 0;        // fluid particles that went over the top of the formwork, taken out
   int rejected = 0;       // attempts of this step rejected before it succeeded (dt halved each time)
   double max_speed = 0;   // m/s, fluid, after the step
   double kinetic_energy = 0;  // J (per metre depth in 2D)
@@ -145,6 +146,7 @@ struct RunReport {
   long viscosity_iterations = 0, pressure_iterations = 0;  // totals
   long rejected = 0;       // step attempts rejected and retried with a smaller dt
   long neighbour_builds = 0;  // steps that rebuilt the neighbour lists
+  long removed = 0;           // fluid particles taken out of the run (went over the formwork's top)
   double t_neighbours = 0, t_rheology = 0, t_viscosity = 0, t_pressure = 0, t_other = 0;
 };
 
