@@ -68,7 +68,7 @@ TEST_CASE("non-convergence raises SolverError with iterations and residual") {
 }
 
 TEST_CASE("unknown solver names are configuration errors") {
-  CHECK_THROWS_WITH_AS(make_solver({"gmres", "jacobi", 1e-8, 10}), "solver: expected \"cg\" or \"cholmod\", got \"gmres\"",
+  CHECK_THROWS_WITH_AS(make_solver({"gmres", "jacobi", 1e-8, 10}), "solver: expected \"cg\", \"amg\", \"eigen_cg\" or \"cholmod\", got \"gmres\"",
                        ConfigError);
   CHECK_THROWS_AS(make_solver({"cg", "amg", 1e-8, 10}), ConfigError);
 }

@@ -1,0 +1,87 @@
+#pragma once
+// Preconditioned conjugate gradients over a CsrView for several right-hand sides at once
+// (internal to the solver package).
+//
+// Layout: the k columns being solved are interleaved, entry (row i, column c) at [i * k + c], so
+// one pass over the matrix serves every column (the matrix is 12 bytes per non-zero, a column of
+// x 8 bytes per row: reading it once instead of k times is most of the gain for k = 3). Each
+// column keeps its own CG scalars; a converged column is written to X and packed out, so the
+// remaining ones do not pay for it. Rejected: one CG per column (k passes over the matrix) and a
+// block CG with shared search spaces (different iterates from the single-rhs solve, and a small
+// dense factorisation that can break down when columns become dependent).
+//
+// Determinism: rows are cut into a fixed number of static blocks (set by the row count and the
+// thread count); every reduction sums per-block partials in block order, whichever thread ran a
+// block. Same thread count, same bits.
+#include <string>
+#include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "scc/solver/linear_solver.hpp"
+
+namespace scc::solver::detail {
+
+// Static row blocks; run(f) calls f(begin, end, block) for every block, in parallel.
+class Blocks {
+ public:
+  explicit Blocks(long rows);
+  long rows() const { return rows_; }
+  int count() const { return count_; }
+  long begin(int b) const { return rows_ * b / count_; }
+  template <class F>
+  void run(F&& f) const;
+
+ private:
+  long rows_;
+  int count_;
+};
+
+template <class F>
+void Blocks::run(F&& f) const {
+  // A block never depends on the thread that runs it: fewer threads than blocks just take turns.
+#ifdef _OPENMP
+#pragma omp parallel num_threads(count_)
+  {
+    const int nth = omp_get_num_threads();
+    for (int b = omp_get_thread_num(); b < count_; b += nth) f(begin(b), begin(b + 1), b);
+  }
+#else
+  for (int b = 0; b < count_; ++b) f(begin(b), begin(b + 1), b);
+#endif
+}
+
+// z = M^-1 r on k interleaved columns. A symmetric positive definite operator; its setup is the
+// owner's business.
+class Preconditioner {
+ public:
+  virtual ~Preconditioner() = default;
+  // Non-null for a diagonal preconditioner: its inverse diagonal, which PCG fuses into its passes.
+  virtual const double* inverse_diagonal() const { return nullptr; }
+  virtual void apply(const Blocks& blocks, const double* r, double* z, int k) = 0;
+};
+
+class Jacobi final : public Preconditioner {
+ public:
+  void setup(const CsrView& A, const Blocks& blocks);
+  const double* inverse_diagonal() const override { return inv_.data(); }
+  void apply(const Blocks& blocks, const double* r, double* z, int k) override;
+
+ private:
+  std::vector<double> inv_;
+};
+
+struct PcgOutcome {
+  int iterations = 0;      // summed over the columns
+  double residual = 0;     // largest relative residual
+  int columns = 0;         // columns with a non-zero rhs
+};
+
+// label names the method in error messages ("cg", "amg").
+PcgOutcome pcg(const CsrView& A, const Eigen::MatrixXd& B, Eigen::MatrixXd& X, Preconditioner& M,
+               const Blocks& blocks, double tolerance, int max_iterations, const std::string& label,
+               const std::string& what);
+
+}  // namespace scc::solver::detail
