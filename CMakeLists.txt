@@ -24,6 +24,21 @@ if(SCC_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS CXX)
 endif()
 
+# hypre (BoomerAMG, solver "amg"): Debian's libhypre-dev is built with MPI (Open MPI).
+find_path(HYPRE_INCLUDE_DIR NAMES HYPRE.h PATH_SUFFIXES hypre)
+find_library(HYPRE_LIBRARY NAMES HYPRE)
+find_package(MPI QUIET COMPONENTS C)
+if(HYPRE_INCLUDE_DIR AND HYPRE_LIBRARY AND MPI_C_FOUND)
+  set(SCC_HYPRE_FOUND ON)
+else()
+  set(SCC_HYPRE_FOUND OFF)
+endif()
+option(SCC_HYPRE "Algebraic multigrid (solver \"amg\") through hypre BoomerAMG" ${SCC_HYPRE_FOUND})
+if(SCC_HYPRE AND NOT SCC_HYPRE_FOUND)
+  message(FATAL_ERROR "SCC_HYPRE=ON but hypre or MPI was not found (Debian: apt-get install libhypre-dev)")
+endif()
+message(STATUS "sccflow: hypre BoomerAMG (SCC_HYPRE) ${SCC_HYPRE}")
+
 # Warnings and sanitizers for project targets only (no directory-wide flags).
 add_library(scc_build_flags INTERFACE)
 target_compile_options(scc_build_flags INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter)

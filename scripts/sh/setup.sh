@@ -3,7 +3,7 @@
 # it in ./build (Release). Usage: bash scripts/sh/setup.sh [extra cmake options]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-packages=(cmake g++ make liblua5.4-dev lua5.4 libeigen3-dev libsuitesparse-dev libcgal-dev libhdf5-dev doctest-dev)
+packages=(cmake g++ make liblua5.4-dev lua5.4 libeigen3-dev libsuitesparse-dev libcgal-dev libhdf5-dev doctest-dev libhypre-dev mpi-default-dev)
 missing=()
 for p in "${packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then
