@@ -41,3 +41,7 @@ foreach(script ${SCC_CASES})
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(case.${name} PROPERTIES LABELS case ENVIRONMENT "${SCC_LUA_ENV}")
 endforeach()
+
+# Benchmarks: built, never run by ctest (docs/benchmarks.md says how to run them).
+add_executable(bench_solver ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_solver.cpp)
+target_link_libraries(bench_solver PRIVATE scc::engine scc_build_flags)

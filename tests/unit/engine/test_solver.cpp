@@ -1,5 +1,10 @@
-// Linear solvers: CG (Jacobi, incomplete Cholesky) and CHOLMOD agree on an MPS-like SPD system.
+// Linear solvers: every backend (our CG with Jacobi or incomplete Cholesky, CG with BoomerAMG,
+// Eigen's CG, CHOLMOD) agrees on MPS-like SPD systems; multi-rhs, warm start, errors, determinism.
 #include <doctest/doctest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <vector>
 
 #include "scc/core/error.hpp"
 #include "scc/solver/linear_solver.hpp"
@@ -26,6 +31,47 @@ SparseMatrix laplacian_2d(int n, double shift) {
   A.setFromTriplets(t.begin(), t.end());
   return A;
 }
+
+// 3D 7-point Laplacian plus a diagonal shift, n^3 unknowns, Dirichlet outside.
+SparseMatrix laplacian_3d(int n, double shift) {
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(7L * n * n * n);
+  auto id = [n](int i, int j, int k) { return (i * n + j) * n + k; };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        const int nb[6][3] = {{i - 1, j, k}, {i + 1, j, k}, {i, j - 1, k}, {i, j + 1, k}, {i, j, k - 1}, {i, j, k + 1}};
+        for (auto& q : nb)
+          if (q[0] >= 0 && q[0] < n && q[1] >= 0 && q[1] < n && q[2] >= 0 && q[2] < n)
+            t.emplace_back(id(i, j, k), id(q[0], q[1], q[2]), -1.0);
+        t.emplace_back(id(i, j, k), id(i, j, k), 6.0 + shift);
+      }
+  SparseMatrix A(n * n * n, n * n * n);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+// Three right-hand sides: smooth, constant, rough.
+Eigen::MatrixXd three_rhs(Eigen::Index rows) {
+  Eigen::MatrixXd B(rows, 3);
+  for (Eigen::Index r = 0; r < rows; ++r) B.row(r) << std::sin(0.1 * r), 1.0, (r % 7) - 3.0;
+  return B;
+}
+
+// The iterative kinds this build has, with their preconditioner.
+std::vector<Settings> iterative_kinds(double tolerance) {
+  std::vector<Settings> v{{"cg", "jacobi", tolerance, 5000}, {"cg", "ichol", tolerance, 5000},
+                          {"eigen_cg", "jacobi", tolerance, 5000}};
+  if (amg_available()) v.push_back({"amg", "jacobi", tolerance, 5000});
+  return v;
+}
+
+// Restores the OpenMP thread count when a test ends, passed or not.
+struct ThreadCount {
+  explicit ThreadCount(int n) : old(omp_get_max_threads()) { omp_set_num_threads(n); }
+  ~ThreadCount() { omp_set_num_threads(old); }
+  int old;
+};
 }  // namespace
 
 TEST_CASE("cg and cholmod agree") {
@@ -71,4 +117,160 @@ TEST_CASE("unknown solver names are configuration errors") {
   CHECK_THROWS_WITH_AS(make_solver({"gmres", "jacobi", 1e-8, 10}), "solver: expected \"cg\", \"amg\", \"eigen_cg\" or \"cholmod\", got \"gmres\"",
                        ConfigError);
   CHECK_THROWS_AS(make_solver({"cg", "amg", 1e-8, 10}), ConfigError);
+}
+
+TEST_CASE("every backend agrees with cholmod on 2D and 3D systems") {
+  const ThreadCount one(1);  // fast on a loaded machine; threads are tested below
+  for (const auto& A : {laplacian_2d(30, 0.01), laplacian_3d(22, 0.01)}) {
+    const Eigen::MatrixXd B = three_rhs(A.rows());
+    Eigen::MatrixXd Xc = Eigen::MatrixXd::Zero(A.rows(), 3);
+    make_solver({"cholmod", "jacobi", 1e-10, 5000})->solve(A, B, Xc, "test");
+    CHECK((A * Xc - B).norm() / B.norm() < 1e-10);
+    for (const auto& s : iterative_kinds(1e-10)) {
+      CAPTURE(s.kind);
+      CAPTURE(s.preconditioner);
+      CAPTURE(A.rows());
+      Eigen::MatrixXd X = Eigen::MatrixXd::Zero(A.rows(), 3);
+      const auto r = make_solver(s)->solve(csr_view(A), B, X, "test");
+      CHECK(r.iterations > 0);
+      CHECK(r.residual <= 1e-10);
+      CHECK((X - Xc).norm() / Xc.norm() < 1e-8);
+    }
+  }
+}
+
+TEST_CASE("amg needs far fewer iterations than jacobi on a 3D Laplacian") {
+  const ThreadCount one(1);  // fast on a loaded machine; threads are tested below
+  if (!amg_available()) return;
+  const auto A = laplacian_3d(22, 0.0);
+  const Eigen::MatrixXd B = three_rhs(A.rows());
+  Eigen::MatrixXd Xj = Eigen::MatrixXd::Zero(A.rows(), 3), Xa = Xj;
+  const auto rj = make_solver({"cg", "jacobi", 1e-8, 5000})->solve(A, B, Xj, "test");
+  const auto ra = make_solver({"amg", "jacobi", 1e-8, 5000})->solve(A, B, Xa, "test");
+  CHECK(ra.iterations * 3 < rj.iterations);
+}
+
+TEST_CASE("several right-hand sides give the bits of one column at a time") {
+  const ThreadCount one(1);  // fast on a loaded machine; threads are tested below
+  const auto A = laplacian_3d(21, 0.1);
+  const Eigen::MatrixXd B = three_rhs(A.rows());
+  for (const auto& s : iterative_kinds(1e-9)) {
+    if (s.kind == "eigen_cg") continue;  // column by column anyway
+    CAPTURE(s.kind);
+    CAPTURE(s.preconditioner);
+    Eigen::MatrixXd X = Eigen::MatrixXd::Zero(A.rows(), 3);
+    const auto all = make_solver(s)->solve(A, B, X, "test");
+    int summed = 0;
+    for (int c = 0; c < 3; ++c) {
+      Eigen::MatrixXd x = Eigen::MatrixXd::Zero(A.rows(), 1);
+      summed += make_solver(s)->solve(A, B.col(c), x, "test").iterations;
+      CHECK(x.col(0) == X.col(c));
+    }
+    CHECK(summed == all.iterations);
+  }
+}
+
+TEST_CASE("a zero right-hand side gives a zero solution, whatever the guess") {
+  const auto A = laplacian_3d(10, 0.0);
+  Eigen::MatrixXd B = three_rhs(A.rows());
+  B.col(1).setZero();
+  for (const auto& s : iterative_kinds(1e-8)) {
+    CAPTURE(s.kind);
+    Eigen::MatrixXd X = Eigen::MatrixXd::Ones(A.rows(), 3);
+    make_solver(s)->solve(A, B, X, "test");
+    CHECK(X.col(1).isZero(0));
+    CHECK((A * X.col(0) - B.col(0)).norm() / B.col(0).norm() < 1e-7);
+  }
+}
+
+TEST_CASE("a warm start near the solution needs fewer iterations") {
+  const ThreadCount one(1);  // fast on a loaded machine; threads are tested below
+  const auto A = laplacian_3d(20, 0.01);
+  const Eigen::MatrixXd B = three_rhs(A.rows());
+  for (const auto& s : iterative_kinds(1e-9)) {
+    CAPTURE(s.kind);
+    CAPTURE(s.preconditioner);
+    auto solver = make_solver(s);
+    Eigen::MatrixXd X = Eigen::MatrixXd::Zero(A.rows(), 3);
+    const auto cold = solver->solve(A, B, X, "test");
+    X += 1e-4 * Eigen::MatrixXd::Ones(A.rows(), 3);  // as from the previous time step
+    const auto warm = solver->solve(A, B, X, "test");
+    CHECK(warm.iterations < cold.iterations);
+    CHECK(warm.iterations > 0);
+  }
+}
+
+TEST_CASE("non-convergence names the system and the backend") {
+  const auto A = laplacian_3d(16, 0.0);
+  const Eigen::MatrixXd B = three_rhs(A.rows());
+  for (const auto& s : iterative_kinds(1e-12)) {
+    if (s.kind == "eigen_cg") continue;
+    CAPTURE(s.kind);
+    Settings t = s;
+    t.max_iterations = 2;
+    Eigen::MatrixXd X = Eigen::MatrixXd::Zero(A.rows(), 3);
+    try {
+      make_solver(t)->solve(A, B, X, "viscosity");
+      FAIL("expected SolverError");
+    } catch (const SolverError& e) {
+      CHECK(e.iterations == 2);
+      CHECK(e.residual > 1e-12);
+      const std::string m = e.what(), head = "viscosity solve (" + (s.kind == "cg" ? std::string("cg") : s.kind) +
+                                                 "): no convergence after 2 iterations, relative residual ";
+      CHECK(m.rfind(head, 0) == 0);
+      CHECK(m.find("(tolerance 1e-12, 4096 unknowns)") != std::string::npos);
+    }
+  }
+}
+
+TEST_CASE("reruns with 2 threads give the same bits") {
+  const ThreadCount two(2);
+  const auto A = laplacian_3d(21, 0.05);  // 9,261 rows: 2 blocks of rows
+  const Eigen::MatrixXd B = three_rhs(A.rows());
+  for (const auto& s : iterative_kinds(1e-9)) {
+    if (s.kind == "eigen_cg") continue;
+    CAPTURE(s.kind);
+    CAPTURE(s.preconditioner);
+    Eigen::MatrixXd X1 = Eigen::MatrixXd::Zero(A.rows(), 3), X2 = X1;
+    const auto r1 = make_solver(s)->solve(A, B, X1, "test");
+    const auto r2 = make_solver(s)->solve(A, B, X2, "test");
+    CHECK(r1.iterations == r2.iterations);
+    CHECK(r1.residual == r2.residual);
+    CHECK(X1 == X2);
+  }
+}
+
+TEST_CASE("amg iterations stay nearly flat from 8k to 216k unknowns") {
+  const ThreadCount one(1);  // fast on a loaded machine; threads are tested below
+  if (!amg_available()) return;
+  std::vector<double> per_rhs;
+  for (int n : {20, 40, 60}) {
+    const auto A = laplacian_3d(n, 0.0);
+    Eigen::MatrixXd B = three_rhs(A.rows()).col(0), X = Eigen::MatrixXd::Zero(A.rows(), 1);
+    per_rhs.push_back(make_solver({"amg", "jacobi", 1e-8, 500})->solve(A, B, X, "test").iterations);
+    MESSAGE((n * n * n) << " unknowns: " << per_rhs.back() << " amg-cg iterations");
+  }
+  CHECK(per_rhs[2] <= 1.5 * per_rhs[0]);
+  CHECK(per_rhs[1] <= 1.5 * per_rhs[0]);
+}
+
+TEST_CASE("amg reuses its hierarchy on a changed matrix and sets up anew on a new size") {
+  if (!amg_available()) return;
+  auto s = make_solver({"amg", "jacobi", 1e-10, 500, 4});
+  for (const auto& A : {laplacian_3d(14, 0.0), laplacian_3d(14, 0.3), laplacian_3d(14, 3.0), laplacian_3d(15, 0.0),
+                        laplacian_3d(14, 0.0)}) {
+    const Eigen::MatrixXd B = three_rhs(A.rows());
+    Eigen::MatrixXd X = Eigen::MatrixXd::Zero(A.rows(), 3), Xc = X;
+    make_solver({"cholmod"})->solve(A, B, Xc, "test");
+    s->solve(A, B, X, "test");
+    CHECK((X - Xc).norm() / Xc.norm() < 1e-8);
+  }
+}
+
+TEST_CASE("amg settings are checked") {
+  CHECK_THROWS_WITH_AS(make_solver({"amg", "jacobi", 1e-8, 10, 0}), "solver amg_reuse: expected >= 1, got 0", ConfigError);
+  CHECK_THROWS_AS(make_solver({"amg", "jacobi", 1e-8, 10, 5, 0.5}), ConfigError);
+  CHECK_THROWS_AS(make_solver({"amg", "jacobi", 1e-8, 10, 5, 1.5, 1.0}), ConfigError);
+  CHECK_THROWS_WITH_AS(make_solver({"cg", "amg", 1e-8, 10}),
+                       "preconditioner: expected \"jacobi\" or \"ichol\", got \"amg\"", ConfigError);
 }
