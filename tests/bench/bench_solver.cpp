@@ -4,8 +4,9 @@
 //   viscosity  the Laplacian plus a diagonal shift (rho/dt against eta/l0^2), 3 right-hand sides.
 // Usage: build/tests/bench_solver [--sizes 10000,100000,1000000] [--threads 1,2]
 //                                 [--kinds eigen_cg,cg,amg] [--shift 0.5] [--repeat 2]
-// Each solve starts from a zero guess; the best of `repeat` runs is printed (the AMG setup is in
-// the time: every run builds a new solver). Markdown table on stdout.
+// Each run makes a new solver and solves twice from a zero guess: "s" is the first solve, with
+// the AMG setup in it; "s reused" the second, which reuses the AMG hierarchy (as amg_reuse lets
+// the steps of a simulation do). Best of `repeat` runs; a Markdown table on stdout.
 #include <omp.h>
 
 #include <chrono>
@@ -69,8 +70,8 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::printf("| system | unknowns | rhs | solver | threads | iterations | s | s/unknown |\n");
-  std::printf("|---|---:|---:|---|---:|---:|---:|---:|\n");
+  std::printf("| system | unknowns | rhs | solver | threads | iterations | s | s/unknown | s reused | s/unknown reused |\n");
+  std::printf("|---|---:|---:|---|---:|---:|---:|---:|---:|---:|\n");
   for (const auto& size : sizes) {
     const int n = static_cast<int>(std::lround(std::cbrt(std::stod(size))));
     for (const bool viscosity : {false, true}) {
@@ -83,18 +84,22 @@ int main(int argc, char** argv) {
         if (kind == "amg" && !amg_available()) continue;
         for (const auto& t : threads) {
           omp_set_num_threads(std::stoi(t));
-          double best = 1e300;
+          double best[2] = {1e300, 1e300};
           int iterations = 0;
           for (int run = 0; run < repeat; ++run) {
-            Eigen::MatrixXd X = Eigen::MatrixXd::Zero(A.rows(), k);
-            const auto t0 = std::chrono::steady_clock::now();
             auto solver = make_solver({kind, "jacobi", 1e-8, 20000});
-            iterations = solver->solve(A, B, X, viscosity ? "viscosity" : "pressure").iterations;
-            best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+            for (double& b : best) {
+              Eigen::MatrixXd X = Eigen::MatrixXd::Zero(A.rows(), k);
+              const auto t0 = std::chrono::steady_clock::now();
+              iterations = solver->solve(A, B, X, viscosity ? "viscosity" : "pressure").iterations;
+              b = std::min(b, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+            }
           }
-          std::printf("| %s | %ld | %d | %s | %s | %d | %.3g | %.3g |\n", viscosity ? "viscosity" : "pressure",
-                      static_cast<long>(A.rows()), k, kind == "amg" ? "amg-cg" : (kind == "cg" ? "jacobi-cg (own)" : "jacobi-cg (Eigen)"),
-                      t.c_str(), iterations, best, best / static_cast<double>(A.rows()));
+          const double rows = static_cast<double>(A.rows());
+          const char* name = kind == "amg" ? "amg-cg" : (kind == "cg" ? "jacobi-cg (own)" : "jacobi-cg (Eigen)");
+          std::printf("| %s | %ld | %d | %s | %s | %d | %.3g | %.3g | %.3g | %.3g |\n", viscosity ? "viscosity" : "pressure",
+                      static_cast<long>(A.rows()), k, name, t.c_str(), iterations, best[0], best[0] / rows, best[1],
+                      best[1] / rows);
           std::fflush(stdout);
         }
       }

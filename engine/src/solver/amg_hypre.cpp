@@ -107,7 +107,9 @@ void HypreAmg::setup(const CsrView& A) {
   // A symmetric V(1,1)-cycle, so that CG sees an SPD operator: Gauss-Seidel forward on the way
   // down, backward on the way up, in natural order (not C/F order, which is not symmetric here),
   // Gaussian elimination on the coarsest level; HMIS coarsening with extended+i interpolation
-  // truncated to 4 entries per row, hypre's advice for 3D problems.
+  // truncated to 4 entries per row, hypre's advice for 3D problems, and aggressive coarsening on
+  // the finest level: on the 3D 7-point Laplacian of 100k unknowns it halves the setup and the
+  // cost of a cycle for 13 iterations instead of 10 (tests/bench/bench_solver, 2026-12-16).
   HYPRE_BoomerAMGCreate(&h.amg);
   HYPRE_BoomerAMGSetPrintLevel(h.amg, 0);
   HYPRE_BoomerAMGSetCoarsenType(h.amg, 10);
@@ -118,6 +120,7 @@ void HypreAmg::setup(const CsrView& A) {
   HYPRE_BoomerAMGSetCycleRelaxType(h.amg, 4, 2);
   HYPRE_BoomerAMGSetCycleRelaxType(h.amg, 9, 3);
   HYPRE_BoomerAMGSetRelaxOrder(h.amg, 0);
+  HYPRE_BoomerAMGSetAggNumLevels(h.amg, 1);
   HYPRE_BoomerAMGSetMaxIter(h.amg, 1);
   HYPRE_BoomerAMGSetTol(h.amg, 0.0);
   if (HYPRE_BoomerAMGSetup(h.amg, h.A, h.b, h.x) != 0) {
