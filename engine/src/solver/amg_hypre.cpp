@@ -131,22 +131,20 @@ void HypreAmg::setup(const CsrView& A) {
   rows_ = n;
 }
 
-void HypreAmg::apply(const Blocks& blocks, const double* r, double* z, int k) {
+void HypreAmg::apply(const Blocks&, const double* r, double* z, int k) {
+  // Serial copies: the V-cycle is serial anyway, and two parallel regions per column would cost
+  // more than they save on a loaded machine.
   double* b = hypre_VectorData(hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(h_->b)));
   double* x = hypre_VectorData(hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(h_->x)));
   for (int c = 0; c < k; ++c) {
-    blocks.run([&](long r0, long r1, int) {
-      for (long i = r0; i < r1; ++i) {
-        b[i] = r[i * k + c];
-        x[i] = 0;  // the V-cycle from a zero guess: a fixed linear operator
-      }
-    });
+    for (long i = 0; i < rows_; ++i) {
+      b[i] = r[i * k + c];
+      x[i] = 0;  // the V-cycle from a zero guess: a fixed linear operator
+    }
     // One cycle with tolerance 0 reports "not converged" through hypre's error flag: expected.
     HYPRE_BoomerAMGSolve(h_->amg, h_->A, h_->b, h_->x);
     HYPRE_ClearAllErrors();
-    blocks.run([&](long r0, long r1, int) {
-      for (long i = r0; i < r1; ++i) z[i * k + c] = x[i];
-    });
+    for (long i = 0; i < rows_; ++i) z[i * k + c] = x[i];
   }
 }
 
