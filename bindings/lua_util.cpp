@@ -42,22 +42,6 @@ int get_field(lua_State* L, int idx, const char* key) { return lua_getfield(L, i
 
 }  // namespace
 
-bool Range::contains(double v) const {
-  if (std::isnan(v)) return false;
-  if (lo_open ? !(v > lo) : !(v >= lo)) return false;
-  if (hi_open ? !(v < hi) : !(v <= hi)) return false;
-  return true;
-}
-
-std::string Range::describe() const {
-  bool has_lo = lo != -HUGE_VAL, has_hi = hi != HUGE_VAL;
-  if (has_lo && has_hi)
-    return std::string("in ") + (lo_open ? "(" : "[") + format_number(lo) + ", " + format_number(hi) + (hi_open ? ")" : "]");
-  if (has_lo) return (lo_open ? "> " : ">= ") + format_number(lo);
-  if (has_hi) return (hi_open ? "< " : "<= ") + format_number(hi);
-  return "a finite number";
-}
-
 void field_error(lua_State* L, const char* fname, const char* key, const char* expectation, const char* got) {
   char buf[1024];
   std::snprintf(buf, sizeof buf, "%s: %s: expected %s, got %s", fname, key, expectation, got);
@@ -75,6 +59,10 @@ void raise(lua_State* L, const char* fname, const char* message) {
 }
 
 void check_def_table(lua_State* L, int idx, const char* fname, std::initializer_list<const char*> allowed) {
+  check_def_table(L, idx, fname, std::span<const char* const>(allowed.begin(), allowed.size()));
+}
+
+void check_def_table(lua_State* L, int idx, const char* fname, std::span<const char* const> allowed) {
   idx = lua_absindex(L, idx);
   if (!lua_istable(L, idx)) {
     char buf[512];
@@ -95,14 +83,14 @@ void check_def_table(lua_State* L, int idx, const char* fname, std::initializer_
       std::snprintf(keybuf, sizeof keybuf, "of type %s", luaL_typename(L, -2));
     }
     if (!ok) {
-      char list[512] = "";
+      char list[1024] = "";
       size_t used = 0;
       for (const char* a : allowed) {
         int w = std::snprintf(list + used, sizeof list - used, "%s%s", used ? ", " : "", a);
         if (w < 0 || used + static_cast<size_t>(w) >= sizeof list) break;
         used += static_cast<size_t>(w);
       }
-      char buf[1024];
+      char buf[1536];
       std::snprintf(buf, sizeof buf, "%s: unknown key %s (allowed: %s)", fname, keybuf, list);
       raise_buffer(L, buf);
     }
@@ -294,6 +282,19 @@ void push_aabb(lua_State* L, const Aabb& box, int n) {
   lua_setfield(L, -2, "min");
   push_vec3(L, box.hi, n);
   lua_setfield(L, -2, "max");
+}
+
+void set_number(lua_State* L, const char* key, double v) {
+  lua_pushnumber(L, v);
+  lua_setfield(L, -2, key);
+}
+void set_integer(lua_State* L, const char* key, lua_Integer v) {
+  lua_pushinteger(L, v);
+  lua_setfield(L, -2, key);
+}
+void set_string(lua_State* L, const char* key, const char* v) {
+  lua_pushstring(L, v);
+  lua_setfield(L, -2, key);
 }
 
 namespace {

@@ -14,25 +14,18 @@
 #include <cmath>
 #include <initializer_list>
 #include <new>
+#include <span>
 #include <string>
 #include <utility>
 
+#include "scc/core/parameters.hpp"
 #include "scc/core/types.hpp"
 
 namespace scc::lua {
 
-// Allowed values of a number: [lo, hi], each end open or closed. Message text comes from it.
-struct Range {
-  double lo = -HUGE_VAL, hi = HUGE_VAL;
-  bool lo_open = false, hi_open = false;
-  static Range any() { return {}; }
-  static Range positive() { return {0, HUGE_VAL, true, false}; }        // "> 0"
-  static Range at_least(double v) { return {v, HUGE_VAL, false, false}; } // ">= v"
-  static Range above(double v) { return {v, HUGE_VAL, true, false}; }     // "> v"
-  static Range closed(double a, double b) { return {a, b, false, false}; } // "in [a, b]"
-  bool contains(double v) const;
-  std::string describe() const;  // "> 0", ">= 1", "in [0, 1]", "in (0, 1]"
-};
+// Allowed values of a number (the engine's type, scc/core/parameters.hpp): Range::positive(),
+// Range::closed(a, b), ...; messages take their text from it ("> 0", "in [0, 1]").
+using Range = scc::Range;
 
 // Raises "<fname>: <key>: expected <expectation>, got <got>". Never returns.
 [[noreturn]] void field_error(lua_State* L, const char* fname, const char* key, const char* expectation,
@@ -46,6 +39,7 @@ struct Range {
 // Argument `idx` must be a table whose keys are all strings from `allowed` (catches typos):
 // "<fname>: unknown key 'radus' (allowed: a, b, radius)". Also raises if the argument is not a table.
 void check_def_table(lua_State* L, int idx, const char* fname, std::initializer_list<const char*> allowed);
+void check_def_table(lua_State* L, int idx, const char* fname, std::span<const char* const> allowed);
 // True if t[key] (t at idx) is not nil.
 bool has_field(lua_State* L, int idx, const char* key);
 
@@ -74,6 +68,10 @@ Vec3 to_vec3(lua_State* L, int idx, const char* fname, const char* key, int* cou
 void push_vec3(lua_State* L, const Vec3& v, int n = 3);
 // Pushes {min = {...}, max = {...}}.
 void push_aabb(lua_State* L, const Aabb& box, int n = 3);
+// t[key] = v for the table at the top of the stack.
+void set_number(lua_State* L, const char* key, double v);
+void set_integer(lua_State* L, const char* key, lua_Integer v);
+void set_string(lua_State* L, const char* key, const char* v);
 
 // ---- userdata holding a C++ value, with a named metatable -------------------------------------
 // The metatable must exist (luaL_newmetatable at module load). __gc should call destroy_udata<T>.

@@ -54,12 +54,13 @@ void write_frame(io::RunWriter& w, const Scene& scene, bool rheology) {
 
 }  // namespace
 
+std::span<const ParamInfo> RunDef::registry() {
+  static constexpr ParamInfo info[] = {SCC_RUN_PARAMETERS(SCC_PARAM_INFO)};
+  return info;
+}
+
 RunReport Scene::run(const RunDef& d, const StepCallback& on_step) {
-  if (!(d.t_end > 0) || !std::isfinite(d.t_end)) throw ConfigError(expected("t_end", "> 0", d.t_end));
-  if (d.stop != "time" && d.stop != "rest")
-    throw ConfigError("stop: expected \"time\" or \"rest\", got \"" + d.stop + "\"");
-  if (!(d.rest_energy > 0)) throw ConfigError(expected("rest_energy", "> 0", d.rest_energy));
-  if (!(d.output_every > 0)) throw ConfigError(expected("every", "> 0", d.output_every));
+  check_parameters(d);  // SCC_RUN_PARAMETERS
   initialize();
   Impl& s = *impl_;
   const double wall0 = omp_get_wtime();

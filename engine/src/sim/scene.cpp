@@ -12,42 +12,19 @@
 namespace scc {
 
 namespace {
-
-void check_range(const std::string& key, double v, double lo, double hi, bool lo_open, bool hi_open) {
-  const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-  if (!ok) {
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "in %s%g, %g%s", lo_open ? "(" : "[", lo, hi, hi_open ? ")" : "]");
-    throw ConfigError(expected(key, buf, v));
-  }
-}
 void check_positive(const std::string& key, double v) {
   if (!(std::isfinite(v) && v > 0)) throw ConfigError(expected(key, "> 0", v));
 }
 }  // namespace
 
+std::span<const ParamInfo> SceneDef::registry() {
+  static constexpr ParamInfo info[] = {SCC_SCENE_PARAMETERS(SCC_PARAM_INFO)};
+  return info;
+}
+
 Scene::Scene(const SceneDef& d) : impl_(std::make_unique<Impl>()) {
-  if (d.dim != 2 && d.dim != 3) throw ConfigError(expected("dim", "2 or 3", d.dim));
-  check_positive("spacing", d.spacing);
-  for (int k = 0; k < 3; ++k)
-    if (!std::isfinite(d.gravity[k])) throw ConfigError(expected("gravity", "finite numbers", d.gravity[k]));
-  check_range("re_density", d.re_density, 1.5, 4.0, false, false);
-  check_range("re_laplacian", d.re_laplacian, 1.5, 4.5, false, false);
-  check_range("surface_beta", d.surface_beta, 0, 1, true, true);
-  check_range("surface_count", d.surface_count, 0, 1, true, false);
-  check_range("courant", d.courant, 0, 1, true, false);
-  check_positive("dt_max", d.dt_max);
-  check_positive("dt_min", d.dt_min);
+  check_parameters(d);  // each against its declared range (SCC_SCENE_PARAMETERS)
   if (d.dt_min > d.dt_max) throw ConfigError(expected("dt_min", "<= dt_max", d.dt_min));
-  check_range("neighbour_skin", d.neighbour_skin, 0, 2, false, false);
-  check_range("max_retries", d.max_retries, 0, 20, false, false);
-  check_range("dt_growth", d.dt_growth, 1, 10, false, false);
-  check_range("collision_distance", d.collision_distance, 0, 1, false, true);
-  check_range("collision_restitution", d.collision_restitution, 0, 1, false, false);
-  check_range("density_weight", d.density_weight, 0, 1, false, false);
-  if (!(d.compressibility >= 0)) throw ConfigError(expected("compressibility", ">= 0", d.compressibility));
-  check_positive("max_speed", d.max_speed);
-  if (d.threads < 0) throw ConfigError(expected("threads", ">= 0", d.threads));
   for (int k = 0; k < 3; ++k)
     if (d.periodic[k] && !(d.periodic_hi[k] > d.periodic_lo[k] + 3 * d.re_laplacian * d.spacing))
       throw ConfigError(expected(std::string("periodic.") + "xyz"[k] + " length", "> 3 re_laplacian l0 = " +

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "scc/core/parameters.hpp"
 #include "scc/core/types.hpp"
 #include "scc/rheology/law.hpp"
 #include "scc/rheology/rebar_restraint.hpp"
@@ -16,37 +17,59 @@
 
 namespace scc {
 
+// The scene parameters, each declared once: X(type, name, default, unit, allowed, doc). The name
+// is the key of scc.scene{...}; allowed values are checked when the Scene is made (check_parameters,
+// scc/core/parameters.hpp); docs/scripting.md's table is generated from this list. A new parameter
+// is one line here (and the code that uses it). Not in the list: the periodic axes below, and the
+// keys that only the Lua bindings read (origin, periodic; bindings/wrap_scene.cpp).
+#define SCC_SCENE_PARAMETERS(X)                                                                                   \
+  X(int, dim, 3, "-", closed(2, 3), "2 or 3; in 2D particles live in the x-y plane and \"up\" is +y")             \
+  X(double, spacing, 0.01, "m", positive(), "l0, the initial particle spacing")                                   \
+  X(Vec3, gravity, Vec3(0, 0, -9.81), "m/s^2", finite(), "gravity (scc.scene's default in 2D: {0, -9.81})")        \
+  X(double, re_density, 2.1, "l0", closed(1.5, 4.0), "radius of the number density and the gradient")             \
+  X(double, re_laplacian, 3.1, "l0", closed(1.5, 4.5), "radius of the Laplacian (viscosity, PPE)")                \
+  X(double, surface_beta, 0.97, "-", open(0, 1), "free surface if n* < beta n0 ...")                               \
+  X(double, surface_count, 0.85, "-", open_closed(0, 1), "... and the neighbour count < this share of N0")        \
+  X(double, courant, 0.2, "-", open_closed(0, 1), "dt <= courant l0 / |u|max and <= courant sqrt(l0 / |g + f|)") \
+  X(double, dt_max, 1e-3, "s", positive(), "largest time step")                                                    \
+  X(double, dt_min, 1e-7, "s", positive(), "a step below this stops the run (NumericalError); <= dt_max")          \
+  X(double, neighbour_skin, 0.2, "l0", closed(0, 2),                                                               \
+    "neighbour lists hold pairs within re + skin and are rebuilt once a particle moved skin/2")                    \
+  X(int, max_retries, 4, "-", closed(0, 20),                                                                       \
+    "a failed step (solver, runaway or leaked particle) is restored and retried with half the dt this many times") \
+  X(double, dt_growth, 1.25, "-", closed(1, 10), "after a rejected step dt grows back by at most this factor per step") \
+  X(double, collision_distance, 0.8, "l0", closed_open(0, 1), "collision guard: approaching pairs closer than this are pushed apart") \
+  X(double, collision_restitution, 0.2, "-", closed(0, 1), "restitution of the collision guard")                  \
+  X(double, density_weight, 0.01, "-", closed(0, 1), "gamma: share of the density-deviation source in the PPE")   \
+  X(double, compressibility, 0.0, "1/Pa", at_least(0), "alpha: weak compressibility of the PPE")                  \
+  X(bool, incremental_pressure, true, "-", any(),                                                                  \
+    "pressure predictor: u* carries -grad p^n, the PPE sees u* + (dt/rho) grad p^n (docs/method.md); false: plain projection") \
+  X(std::string, pressure_solver, "cg", "-", one_of("cg|cholmod"), "linear solver of the PPE")                    \
+  X(std::string, viscosity_solver, "cg", "-", one_of("cg|cholmod"), "linear solver of the implicit viscous step") \
+  X(std::string, preconditioner, "jacobi", "-", one_of("jacobi|ichol"), "preconditioner of cg")                   \
+  X(double, solver_tolerance, 1e-8, "-", open_closed(0, 1e-2), "relative residual of the linear solves")          \
+  X(int, solver_max_iterations, 5000, "-", above(0), "iteration limit of cg")                                     \
+  X(Vec3, body_force, Vec3::Zero(), "m/s^2", finite(), "extra acceleration (a pressure-gradient stand-in for channel flows)") \
+  X(double, max_speed, 100.0, "m/s", positive(), "a particle faster than this stops the run (NumericalError)")   \
+  X(int, threads, 0, "-", at_least(0), "OpenMP threads, 0 = the OpenMP default (all cores; docs/benchmarks.md)")
+
+inline constexpr ParamAlias kSceneAliases[] = {{"tolerance", "solver_tolerance"},
+                                               {"max_iterations", "solver_max_iterations"}};
+
 struct SceneDef {
-  int dim = 3;                  // 2 or 3; in 2D particles live in the x-y plane, "up" is +y
-  double spacing = 0.01;        // l0, initial particle spacing, m, > 0
-  Vec3 gravity{0, 0, -9.81};    // m/s^2 (default in 2D: {0, -9.81, 0})
-  double re_density = 2.1;      // radius for number density and gradient, in l0, [1.5, 4]
-  double re_laplacian = 3.1;    // radius for the Laplacian (viscosity, PPE), in l0, [1.5, 4.5]
-  double surface_beta = 0.97;   // free surface if n* < beta n0 ...            (0, 1)
-  double surface_count = 0.85;  // ... and neighbour count < this share of N0   (0, 1]
-  double courant = 0.2;         // dt <= courant * l0 / |u|max and <= courant sqrt(l0 / |g + f|), (0, 1]
-  double dt_max = 1e-3;         // s, > 0
-  double dt_min = 1e-7;         // s, a step below this stops the run with NumericalError
-  double neighbour_skin = 0.2;  // in l0: neighbour lists hold pairs within re + skin and are rebuilt
-                                // once a particle moved skin/2, [0, 2]
-  int max_retries = 4;          // a failed step is retried with half the dt this many times, [0, 20]
-  double dt_growth = 1.25;      // after a rejected step dt may grow by this factor per step, [1, 10]
-  double collision_distance = 0.8;     // in l0, pairs closer than this are pushed apart, [0, 1)
-  double collision_restitution = 0.2;  // [0, 1]
-  double density_weight = 0.01;        // gamma: share of the density-deviation source in the PPE, [0, 1]
-  double compressibility = 0;          // alpha, Pa^-1, weak compressibility of the PPE, >= 0
-  bool incremental_pressure = true;    // pressure predictor: u* carries -grad p^n, memoryless PPE on u* + (dt/rho) grad p^n (docs/method.md); false: plain projection
-  std::string pressure_solver = "cg";  // "cg" | "cholmod"
-  std::string viscosity_solver = "cg"; // "cg" | "cholmod"
-  std::string preconditioner = "jacobi"; // for cg: "jacobi" | "ichol"
-  double solver_tolerance = 1e-8;     // relative residual, (0, 1e-2]
-  int solver_max_iterations = 5000;   // > 0
+  SCC_SCENE_PARAMETERS(SCC_PARAM_MEMBER)
   bool periodic[3] = {false, false, false};  // periodic along an axis
-  Vec3 periodic_lo{0, 0, 0};                 // m, period bounds for periodic axes
-  Vec3 periodic_hi{0, 0, 0};
-  Vec3 body_force{0, 0, 0};  // extra acceleration, m/s^2 (pressure-gradient stand-in for channel flows)
-  double max_speed = 100;    // m/s; a particle faster than this stops the run (NumericalError)
-  int threads = 0;           // OpenMP threads, 0 = the OpenMP default (all cores; see docs/benchmarks.md), >= 0
+  Vec3 periodic_lo{0, 0, 0};                 // m, period bounds for periodic axes; the length must
+  Vec3 periodic_hi{0, 0, 0};                 // exceed 3 re_laplacian l0
+
+  static std::span<const ParamInfo> registry();  // the parameters above, in declaration order
+  // Calls f(info, member) for every registry parameter of d (SceneDef or const SceneDef).
+  template <class Def, class F>
+  static void visit(Def& d, F&& f) {
+    const auto info = registry();
+    std::size_t k = 0;
+    SCC_SCENE_PARAMETERS(SCC_PARAM_VISIT)
+  }
 };
 
 struct MaterialDef {
@@ -121,18 +144,33 @@ struct StepReport {
   double t_neighbours = 0, t_rheology = 0, t_viscosity = 0, t_pressure = 0, t_other = 0;
 };
 
+// The run parameters (keys of scene:run{...}), declared like SCC_SCENE_PARAMETERS.
+#define SCC_RUN_PARAMETERS(X)                                                                                     \
+  X(double, t_end, 1.0, "s", positive(), "end time")                                                               \
+  X(std::string, stop, "time", "-", one_of("time|rest"),                                                           \
+    "\"rest\": stop once the kinetic energy per unit mass < rest_energy (not before rest_min_time)")               \
+  X(double, rest_energy, 1e-6, "J/kg", positive(), "rest threshold of the mean 0.5 |u|^2")                      \
+  X(double, rest_min_time, 0.0, "s", at_least(0), "no rest stop before this time")                                \
+  X(long, max_steps, -1, "-", any(), "stop after this many steps (< 0: no limit; sccflow --max-steps N caps it)")  \
+  X(std::string, output, "", "-", any(), "HDF5 file (an XDMF file beside it); empty = none; parent directories are created") \
+  X(std::string, case_name, "case", "-", any(), "name in the metadata (under sccflow: the script's file name)")  \
+  X(double, output_every, 0.1, "s", positive(), "simulated time between frames")                                  \
+  X(bool, progress, true, "-", any(), "progress line on stderr (sccflow --quiet turns it off)")                   \
+  X(double, progress_every, 1.0, "s", positive(), "wall-clock time between progress lines")
+
+inline constexpr ParamAlias kRunAliases[] = {{"every", "output_every"}};
+
 struct RunDef {
-  double t_end = 1;               // s, > 0
-  std::string stop = "time";      // "time" | "rest" (stop once kinetic energy per unit mass < rest_energy)
-  double rest_energy = 1e-6;      // J/kg (mean 0.5 |u|^2), > 0
-  double rest_min_time = 0;       // s, no rest stop before this time
-  long max_steps = -1;            // stop after this many steps (< 0: no limit)
-  std::string output;             // HDF5 path; empty = no file
-  std::string case_name = "case";
-  double output_every = 0.1;      // s between frames, > 0
+  SCC_RUN_PARAMETERS(SCC_PARAM_MEMBER)
   std::vector<std::pair<std::string, std::string>> parameters;  // written into the run metadata
-  bool progress = true;           // progress line on stderr
-  double progress_every = 1.0;    // s of wall time between progress lines
+
+  static std::span<const ParamInfo> registry();  // the parameters above, in declaration order
+  template <class Def, class F>
+  static void visit(Def& d, F&& f) {
+    const auto info = registry();
+    std::size_t k = 0;
+    SCC_RUN_PARAMETERS(SCC_PARAM_VISIT)
+  }
 };
 
 struct RunReport {
