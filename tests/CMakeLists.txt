@@ -41,3 +41,15 @@ foreach(script ${SCC_CASES})
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(case.${name} PROPERTIES LABELS case ENVIRONMENT "${SCC_LUA_ENV}")
 endforeach()
+
+# docs/scripting.md's tables of scc.scene{} and scene:run{} keys are generated from the parameter
+# registry (scc.parameters()); this fails when they differ. Regenerate:
+#   LUA_CPATH="build/?.so;;" lua5.4 scripts/tools/doc_parameters.lua --write docs/scripting.md
+if(SCC_SANITIZE)
+  add_test(NAME docs.parameters COMMAND sccflow ${PROJECT_SOURCE_DIR}/scripts/tools/doc_parameters.lua --quiet
+           --set mode=check --set file=${PROJECT_SOURCE_DIR}/docs/scripting.md)
+else()
+  add_test(NAME docs.parameters COMMAND ${LUA_INTERPRETER} ${PROJECT_SOURCE_DIR}/scripts/tools/doc_parameters.lua
+           --check ${PROJECT_SOURCE_DIR}/docs/scripting.md)
+endif()
+set_tests_properties(docs.parameters PROPERTIES LABELS "lua;docs" ENVIRONMENT "${SCC_LUA_ENV}")
