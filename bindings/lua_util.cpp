@@ -297,6 +297,13 @@ void set_string(lua_State* L, const char* key, const char* v) {
   lua_setfield(L, -2, key);
 }
 
+void add_methods(lua_State* L, const luaL_Reg* methods, const char* meta, const luaL_Reg* metamethods) {
+  luaL_setfuncs(L, methods, 0);
+  if (!meta) return;
+  if (luaL_newmetatable(L, meta)) luaL_setfuncs(L, metamethods, 0);
+  lua_pop(L, 1);
+}
+
 namespace {
 int scratch_gc(lua_State* L) {
   void* p = lua_touserdata(L, 1);

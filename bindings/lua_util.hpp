@@ -96,6 +96,11 @@ int destroy_udata(lua_State* L, const char* metatable) {
   return 0;
 }
 
+// Sets `methods` into the table at the top of the stack and, if `meta` is given, creates the
+// metatable `meta` with `metamethods` (once).
+void add_methods(lua_State* L, const luaL_Reg* methods, const char* meta = nullptr,
+                 const luaL_Reg* metamethods = nullptr);
+
 // ---- C++ exceptions to Lua errors ---------------------------------------------------------------
 // Runs f(); a C++ exception becomes the Lua error "<where><fname>: <what()>" raised only after the
 // catch block has ended and the message string is destroyed (Lua long-jumps over C++ frames).

@@ -206,6 +206,6 @@ const luaL_Reg kFieldMethods[] = {
 
 }  // namespace
 
-void add_field_methods(lua_State* L) { luaL_setfuncs(L, kFieldMethods, 0); }
+void add_field_methods(lua_State* L) { add_methods(L, kFieldMethods); }
 
 }  // namespace scc::lua

@@ -74,18 +74,12 @@ const luaL_Reg kMaterialMethods[] = {
 
 int material_arg(lua_State* L, SceneBox& box, int idx, const char* fname) {
   idx = lua_absindex(L, idx);
-  const char* name = nullptr;
-  if (lua_type(L, idx) == LUA_TSTRING) name = lua_tostring(L, idx);
-  else if (auto* h = test_udata<MaterialHandle>(L, idx, kMaterialMeta)) name = h->name.c_str();
+  const char* name = handle_name<MaterialHandle>(L, idx, kMaterialMeta);
   if (!name) type_error(L, fname, "material", "a material (from scene:material) or its name", idx);
   return id_of(L, fname, "material", name, "a material defined with scene:material",
                [&](const char* n) { return box.scene->material_id(n); });
 }
 
-void add_material_methods(lua_State* L) {
-  luaL_setfuncs(L, kMaterialMethods, 0);
-  if (luaL_newmetatable(L, kMaterialMeta)) luaL_setfuncs(L, kMaterialMetamethods, 0);
-  lua_pop(L, 1);
-}
+void add_material_methods(lua_State* L) { add_methods(L, kMaterialMethods, kMaterialMeta, kMaterialMetamethods); }
 
 }  // namespace scc::lua

@@ -86,14 +86,6 @@ bool validate_law(const Law& law, char* buf, std::size_t size) {
 }
 
 // ---- scc.materials: parameter sets as definition tables -------------------------------------------
-void set_number(lua_State* L, const char* key, double v) {
-  lua_pushnumber(L, v);
-  lua_setfield(L, -2, key);
-}
-void set_string(lua_State* L, const char* key, const char* v) {
-  lua_pushstring(L, v);
-  lua_setfield(L, -2, key);
-}
 
 void push_law(lua_State* L, const Law& law) {
   lua_newtable(L);

@@ -341,6 +341,6 @@ const luaL_Reg kRunMethods[] = {
 
 }  // namespace
 
-void add_run_methods(lua_State* L) { luaL_setfuncs(L, kRunMethods, 0); }
+void add_run_methods(lua_State* L) { add_methods(L, kRunMethods); }
 
 }  // namespace scc::lua

@@ -91,6 +91,13 @@ void opt_table(lua_State* L, int idx);
 int material_arg(lua_State* L, SceneBox& box, int idx, const char* fname);
 // A wall given as its handle, its name or its id -> wall id.
 int wall_arg(lua_State* L, SceneBox& box, int idx, const char* fname);
+// The name at idx: a string, or the `name` of a Handle userdata (metatable `meta`); else nullptr.
+template <class Handle>
+const char* handle_name(lua_State* L, int idx, const char* meta) {
+  if (lua_type(L, idx) == LUA_TSTRING) return lua_tostring(L, idx);
+  if (auto* h = test_udata<Handle>(L, idx, meta)) return h->name.c_str();
+  return nullptr;
+}
 // id = lookup(name) of a named material or wall; < 0 raises "<fname>: <key>: expected <what>, got
 // '<name>'".
 template <class Lookup>

@@ -106,20 +106,32 @@ int add_wall(lua_State* L, SceneBox& box, WallArgs& a, const char* fname) {
 }
 
 // ---- walls -------------------------------------------------------------------------------------------
+// The common start of the wall methods: the options (argument 3, nil = {}) checked against `keys`,
+// and the scratch that holds what the method builds.
+WallArgs& begin_wall(lua_State* L, SceneBox& box, const char* fname, std::initializer_list<const char*> keys) {
+  check_idle(L, box, fname);
+  opt_table(L, 3);
+  check_def_table(L, 3, fname, keys);
+  return scratch<WallArgs>(L);
+}
+
+// The options every wall has: name (default `stem`, numbered from the second unnamed wall) and
+// slip; with `layers`, the number of boundary layers (1..6, default 3), returned.
+int read_wall_options(lua_State* L, SceneBox& box, const char* fname, WallArgs& a, const char* stem, bool layers) {
+  read_wall_name(L, 3, fname, box, a, stem);
+  read_slip(L, 3, fname, a.def);
+  return layers ? static_cast<int>(get_integer(L, 3, fname, "layers", 3, Range::closed(1, 6))) : 0;
+}
+
 // scene:walls(formwork_or_solid, {name =, slip =, layers =})
 int scene_walls(lua_State* L) {
   const char* fname = "scene:walls";
   SceneBox& box = check_scene(L, fname);
-  check_idle(L, box, fname);
-  opt_table(L, 3);
-  check_def_table(L, 3, fname, {"name", "slip", "layers"});
-  WallArgs& a = scratch<WallArgs>(L);
+  WallArgs& a = begin_wall(L, box, fname, {"name", "slip", "layers"});
   if (!is_formwork(L, 2) && !is_solid(L, 2))
     value_error(L, fname, "formwork", "a formwork or a solid (scc.geometry)", 2);
   a.formwork = check_formwork(L, 2, fname);
-  read_wall_name(L, 3, fname, box, a, "walls");
-  read_slip(L, 3, fname, a.def);
-  int layers = static_cast<int>(get_integer(L, 3, fname, "layers", 3, Range::closed(1, 6)));
+  const int layers = read_wall_options(L, box, fname, a, "walls", true);
   geometry::Lattice lat = lattice_of(box);
   a.particles = protect(L, fname, [&] { return geometry::sample_walls(*a.formwork, lat, layers); });
   return add_wall(L, box, a, fname);
@@ -129,15 +141,10 @@ int scene_walls(lua_State* L) {
 int scene_solid_wall(lua_State* L) {
   const char* fname = "scene:solid_wall";
   SceneBox& box = check_scene(L, fname);
-  check_idle(L, box, fname);
-  opt_table(L, 3);
-  check_def_table(L, 3, fname, {"name", "slip", "layers", "hidden_region"});
-  WallArgs& a = scratch<WallArgs>(L);
+  WallArgs& a = begin_wall(L, box, fname, {"name", "slip", "layers", "hidden_region"});
   if (!is_solid(L, 2)) value_error(L, fname, "solid", "a solid (scc.geometry)", 2);
   a.solid = check_solid(L, 2, fname);
-  read_wall_name(L, 3, fname, box, a, "solid");
-  read_slip(L, 3, fname, a.def);
-  int layers = static_cast<int>(get_integer(L, 3, fname, "layers", 3, Range::closed(1, 6)));
+  const int layers = read_wall_options(L, box, fname, a, "solid", true);
   if (lua_getfield(L, 3, "hidden_region") != LUA_TNIL) {
     int h = lua_gettop(L);
     check_def_table(L, h, "scene:solid_wall: hidden_region", {"min", "max"});
@@ -154,13 +161,9 @@ int scene_solid_wall(lua_State* L) {
 int scene_rebars(lua_State* L) {
   const char* fname = "scene:rebars";
   SceneBox& box = check_scene(L, fname);
-  check_idle(L, box, fname);
-  opt_table(L, 3);
-  check_def_table(L, 3, fname, {"name", "slip", "restraint"});
-  WallArgs& a = scratch<WallArgs>(L);
+  WallArgs& a = begin_wall(L, box, fname, {"name", "slip", "restraint"});
   a.bars = check_bars(L, 2, fname);
-  read_wall_name(L, 3, fname, box, a, "rebars");
-  read_slip(L, 3, fname, a.def);
+  read_wall_options(L, box, fname, a, "rebars", false);
   a.def.surface_guard = false;  // a bar is one particle thick: no wall surface to measure from
   {
     // Fluid touches a bar at R + l0/2 from its axis; its particles sit on rings of radius
@@ -305,18 +308,12 @@ const luaL_Reg kWallMethods[] = {
 int wall_arg(lua_State* L, SceneBox& box, int idx, const char* fname) {
   idx = lua_absindex(L, idx);
   if (lua_isinteger(L, idx)) return static_cast<int>(lua_tointeger(L, idx));
-  const char* name = nullptr;
-  if (lua_type(L, idx) == LUA_TSTRING) name = lua_tostring(L, idx);
-  else if (auto* h = test_udata<WallHandle>(L, idx, kWallMeta)) name = h->name.c_str();
+  const char* name = handle_name<WallHandle>(L, idx, kWallMeta);
   if (!name) type_error(L, fname, "wall", "a wall (from scene:walls / solid_wall / rebars) or its name", idx);
   return id_of(L, fname, "wall", name, "a wall defined with scene:walls, solid_wall or rebars",
                [&](const char* n) { return box.scene->wall_id(n); });
 }
 
-void add_wall_methods(lua_State* L) {
-  luaL_setfuncs(L, kWallMethods, 0);
-  if (luaL_newmetatable(L, kWallMeta)) luaL_setfuncs(L, kWallMetamethods, 0);
-  lua_pop(L, 1);
-}
+void add_wall_methods(lua_State* L) { add_methods(L, kWallMethods, kWallMeta, kWallMetamethods); }
 
 }  // namespace scc::lua

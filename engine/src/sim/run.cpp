@@ -54,10 +54,7 @@ void write_frame(io::RunWriter& w, const Scene& scene, bool rheology) {
 
 }  // namespace
 
-std::span<const ParamInfo> RunDef::registry() {
-  static constexpr ParamInfo info[] = {SCC_RUN_PARAMETERS(SCC_PARAM_INFO)};
-  return info;
-}
+SCC_PARAM_REGISTRY_DEFINE(RunDef, SCC_RUN_PARAMETERS)
 
 RunReport Scene::run(const RunDef& d, const StepCallback& on_step) {
   check_parameters(d);  // SCC_RUN_PARAMETERS

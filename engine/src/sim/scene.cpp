@@ -17,10 +17,7 @@ void check_positive(const std::string& key, double v) {
 }
 }  // namespace
 
-std::span<const ParamInfo> SceneDef::registry() {
-  static constexpr ParamInfo info[] = {SCC_SCENE_PARAMETERS(SCC_PARAM_INFO)};
-  return info;
-}
+SCC_PARAM_REGISTRY_DEFINE(SceneDef, SCC_SCENE_PARAMETERS)
 
 Scene::Scene(const SceneDef& d) : impl_(std::make_unique<Impl>()) {
   check_parameters(d);  // each against its declared range (SCC_SCENE_PARAMETERS)

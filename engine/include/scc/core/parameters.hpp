@@ -103,3 +103,19 @@ void check_parameters(const Def& d) {
 #define SCC_PARAM_INFO(type, name, init, unit, allowed, doc) \
   ::scc::ParamInfo{#name, ::scc::param_type<type>(!::scc::allow::allowed.choices.empty()), unit, ::scc::allow::allowed, doc},
 #define SCC_PARAM_VISIT(type, name, init, unit, allowed, doc) f(info[k++], d.name);
+// Inside the struct: registry() (the descriptors in declaration order) and visit(d, f), which calls
+// f(info, member) for every parameter of d (a Def or a const Def).
+#define SCC_PARAM_REGISTRY(LIST)                    \
+  static std::span<const ::scc::ParamInfo> registry(); \
+  template <class Def, class F>                     \
+  static void visit(Def& d, F&& f) {                \
+    const auto info = registry();                   \
+    std::size_t k = 0;                              \
+    LIST(SCC_PARAM_VISIT)                           \
+  }
+// In one source file: the definition of Type::registry().
+#define SCC_PARAM_REGISTRY_DEFINE(Type, LIST)                                    \
+  std::span<const ::scc::ParamInfo> Type::registry() {                           \
+    static constexpr ::scc::ParamInfo info[] = {LIST(SCC_PARAM_INFO)};           \
+    return info;                                                                 \
+  }

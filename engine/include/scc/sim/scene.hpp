@@ -62,14 +62,7 @@ struct SceneDef {
   Vec3 periodic_lo{0, 0, 0};                 // m, period bounds for periodic axes; the length must
   Vec3 periodic_hi{0, 0, 0};                 // exceed 3 re_laplacian l0
 
-  static std::span<const ParamInfo> registry();  // the parameters above, in declaration order
-  // Calls f(info, member) for every registry parameter of d (SceneDef or const SceneDef).
-  template <class Def, class F>
-  static void visit(Def& d, F&& f) {
-    const auto info = registry();
-    std::size_t k = 0;
-    SCC_SCENE_PARAMETERS(SCC_PARAM_VISIT)
-  }
+  SCC_PARAM_REGISTRY(SCC_SCENE_PARAMETERS)  // registry(), visit(d, f)
 };
 
 struct MaterialDef {
@@ -164,13 +157,7 @@ struct RunDef {
   SCC_RUN_PARAMETERS(SCC_PARAM_MEMBER)
   std::vector<std::pair<std::string, std::string>> parameters;  // written into the run metadata
 
-  static std::span<const ParamInfo> registry();  // the parameters above, in declaration order
-  template <class Def, class F>
-  static void visit(Def& d, F&& f) {
-    const auto info = registry();
-    std::size_t k = 0;
-    SCC_RUN_PARAMETERS(SCC_PARAM_VISIT)
-  }
+  SCC_PARAM_REGISTRY(SCC_RUN_PARAMETERS)  // registry(), visit(d, f)
 };
 
 struct RunReport {
