@@ -23,7 +23,7 @@ fails(function() scc.scene{ spacing = -1 } end, "scc.scene: spacing: expected > 
 fails(function() scc.scene{ spacing = "a" } end, 'scc.scene: spacing: expected a number, got string')
 fails(function() scc.scene{ dim = 4 } end, "scc.scene: dim: expected in [2, 3], got 4")
 fails(function() scc.scene{ pressure_solver = "lu" } end,
-      'scc.scene: pressure_solver: expected one of "cg", "cholmod", got "lu"')
+      'scc.scene: pressure_solver: expected one of "cg", "amg", "eigen_cg", "cholmod", got "lu"')
 fails(function() scc.scene{ gravity = { 0, 0 , 0, 0 } } end, "scc.scene: gravity: expected a table of 2 or 3 numbers")
 fails(function() scc.scene{ periodic = { w = { 0, 1 } } } end, "scc.scene: periodic: unknown key 'w'")
 -- checked by the engine (ConfigError), reported with the function name

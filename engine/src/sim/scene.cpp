@@ -29,8 +29,18 @@ Scene::Scene(const SceneDef& d) : impl_(std::make_unique<Impl>()) {
                                  d.periodic_hi[k] - d.periodic_lo[k]));
   if (d.dim == 2 && d.periodic[2]) throw ConfigError("periodic.z: not available in a 2D scene");
   impl_->def = d;
-  impl_->pressure_solver = solver::make_solver({d.pressure_solver, d.preconditioner, d.solver_tolerance, d.solver_max_iterations});
-  impl_->viscosity_solver = solver::make_solver({d.viscosity_solver, d.preconditioner, d.solver_tolerance, d.solver_max_iterations});
+  // One solver and one set of settings per system.
+  auto settings = [&](const std::string& kind, double tolerance) {
+    solver::Settings st;
+    st.kind = kind;
+    st.preconditioner = d.preconditioner;
+    st.tolerance = tolerance > 0 ? tolerance : d.solver_tolerance;
+    st.max_iterations = d.solver_max_iterations;
+    st.amg_reuse = d.amg_reuse;
+    return st;
+  };
+  impl_->pressure_solver = solver::make_solver(settings(d.pressure_solver, d.pressure_tolerance));
+  impl_->viscosity_solver = solver::make_solver(settings(d.viscosity_solver, d.viscosity_tolerance));
   for (int k = 0; k < 3; ++k) impl_->domain.periodic[k] = d.periodic[k];
   impl_->domain.lo = d.periodic_lo;
   impl_->domain.hi = d.periodic_hi;

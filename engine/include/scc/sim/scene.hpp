@@ -44,10 +44,14 @@ namespace scc {
   X(double, compressibility, 0.0, "1/Pa", at_least(0), "alpha: weak compressibility of the PPE")                  \
   X(bool, incremental_pressure, true, "-", any(),                                                                  \
     "pressure predictor: u* carries -grad p^n, the PPE sees u* + (dt/rho) grad p^n (docs/method.md); false: plain projection") \
-  X(std::string, pressure_solver, "cg", "-", one_of("cg|cholmod"), "linear solver of the PPE")                    \
-  X(std::string, viscosity_solver, "cg", "-", one_of("cg|cholmod"), "linear solver of the implicit viscous step") \
+  X(std::string, pressure_solver, "cg", "-", one_of("cg|amg|eigen_cg|cholmod"),                                   \
+    "linear solver of the PPE (amg: CG with hypre BoomerAMG; eigen_cg: Eigen's CG, the reference)")                \
+  X(std::string, viscosity_solver, "cg", "-", one_of("cg|amg|eigen_cg|cholmod"), "linear solver of the implicit viscous step") \
   X(std::string, preconditioner, "jacobi", "-", one_of("jacobi|ichol"), "preconditioner of cg")                   \
   X(double, solver_tolerance, 1e-8, "-", open_closed(0, 1e-2), "relative residual of the linear solves")          \
+  X(double, pressure_tolerance, 0.0, "-", closed(0, 1e-2), "relative residual of the PPE; 0: solver_tolerance")   \
+  X(double, viscosity_tolerance, 0.0, "-", closed(0, 1e-2), "relative residual of the viscous step; 0: solver_tolerance") \
+  X(int, amg_reuse, 10, "-", at_least(1), "amg: solves that may share one multigrid hierarchy")                  \
   X(int, solver_max_iterations, 5000, "-", above(0), "iteration limit of cg")                                     \
   X(Vec3, body_force, Vec3::Zero(), "m/s^2", finite(), "extra acceleration (a pressure-gradient stand-in for channel flows)") \
   X(double, max_speed, 100.0, "m/s", positive(), "a particle faster than this stops the run (NumericalError)")   \
