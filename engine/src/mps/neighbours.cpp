@@ -15,8 +15,10 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
                           std::span<const std::uint8_t> target, double radius, const Domain& domain,
                           std::span<const std::uint8_t> second) {
   const std::size_t n = pos.size();
-  offsets_.assign(n + 1, 0);
-  indices_.clear();
+  count_.assign(n, 0);
+  start_.assign(n, 0);
+  pairs_ = 0;
+  chunk_ = 1;
   if (n == 0) return;
 
   // Grid bounds: the period along periodic axes, the bounding box of targets elsewhere.
@@ -105,14 +107,16 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
     }
   };
 
-  // Each thread takes a contiguous block of particles and appends their lists to its own buffer;
-  // the lists are then copied into the CSR arrays in particle order. A second pass, if asked,
-  // gives lists to the `second` particles that turned up in a first-pass list.
+  // Each thread takes a contiguous block of particles and appends their lists to its own buffer,
+  // which then holds them (start and count per particle; no copy into one array: that copy doubled
+  // the lists' memory, about 600 bytes per particle in 3D). A second pass, if asked, gives lists
+  // to the `second` particles that turned up in a first-pass list.
   int nthreads = 1;
 #ifdef _OPENMP
   nthreads = omp_get_max_threads();
 #endif
   const std::size_t chunk = (n + nthreads - 1) / nthreads;
+  chunk_ = chunk;
   // Scratch kept between builds (a fresh allocation of this size is a page fault per 4 kB).
   auto& buf = buf_;
   buf.resize(nthreads);
@@ -152,28 +156,21 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
         }
     pass(more.data());
   }
-  for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] = offsets_[i] + count[i];
-  indices_.resize(offsets_[n]);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i)
-    if (count[i]) {
-      const auto& b = buf[i / chunk];
-      std::copy(b.begin() + start[i], b.begin() + start[i] + count[i], indices_.begin() + offsets_[i]);
-    }
+  pairs_ = 0;
+  for (std::size_t i = 0; i < n; ++i) pairs_ += static_cast<std::size_t>(count[i]);
 }
 
 void NeighbourList::drop_targets(std::span<const std::uint8_t> drop) {
-  const std::size_t n = offsets_.size() - 1;
-  std::int64_t out = 0;
-  std::int64_t begin = 0;
+  const std::size_t n = count_.size();
+  pairs_ = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const std::int64_t end = offsets_[i + 1];
-    for (std::int64_t k = begin; k < end; ++k)
-      if (!drop[indices_[k]]) indices_[out++] = indices_[k];
-    begin = end;
-    offsets_[i + 1] = out;
+    std::int32_t* list = buf_[i / chunk_].data() + start_[i];
+    std::int64_t out = 0;
+    for (std::int64_t k = 0; k < count_[i]; ++k)
+      if (!drop[list[k]]) list[out++] = list[k];
+    count_[i] = out;
+    pairs_ += static_cast<std::size_t>(out);
   }
-  indices_.resize(out);
 }
 
 }  // namespace scc::mps

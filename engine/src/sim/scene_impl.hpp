@@ -91,7 +91,9 @@ struct Scene::Impl {
   std::vector<std::int32_t> unknown;  // particle -> unknown index, -1 if none
   std::vector<std::int32_t> slip_wall;  // fluid particle -> nearest murata wall particle, -1 if none
   std::vector<Vec3> grad_old;           // pressure predictor: grad p^n at r^n (empty: plain scheme)
-  LinearSystem viscosity_system, pressure_system;
+  // One set of system buffers serves the viscous step and the PPE in turn (they are never alive at
+  // once): the larger of the two matrices, about 1.5 kB per fluid particle in 3D, held once.
+  LinearSystem system;
   std::vector<std::int32_t> escaped;    // fluid that went over the top of the formwork this step
   long removed_count = 0;               // fluid particles taken out of the run (splashed out)
   double removed_volume = 0;            // m^3 (per metre in 2D)

@@ -61,7 +61,7 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
   const double n0 = lc.n0_density;
   const std::size_t n = p.size();
   unknown.assign(n, -1);
-  std::vector<std::int32_t>& rows = pressure_system.rows;
+  std::vector<std::int32_t>& rows = system.rows;
   rows.clear();
   int surface = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -84,7 +84,7 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
     if (predictor) return p.u_star[j] + (dt / p.density[j]) * grad_old[j];
     return p.u_star[j];
   };
-  LinearSystem& sys = pressure_system;
+  LinearSystem& sys = system;
   begin_system(sys, p.r_star, re_l, 1);
   const int* outer = sys.A.outerIndexPtr();
   int* inner = sys.A.innerIndexPtr();

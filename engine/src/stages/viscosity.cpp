@@ -25,7 +25,7 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
   const double c = 2.0 * def.dim / (lc.lambda * lc.n0_laplacian);
   const std::size_t n = p.size();
   unknown.assign(n, -1);
-  std::vector<std::int32_t>& rows = viscosity_system.rows;
+  std::vector<std::int32_t>& rows = system.rows;
   rows.clear();
   rows.reserve(fluid_count);
   for (std::size_t i = 0; i < n; ++i)
@@ -68,7 +68,7 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
     }
   }
 
-  LinearSystem& sys = viscosity_system;
+  LinearSystem& sys = system;
   begin_system(sys, p.position, re, 3);
   const int* outer = sys.A.outerIndexPtr();
   int* inner = sys.A.innerIndexPtr();

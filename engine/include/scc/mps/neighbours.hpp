@@ -1,7 +1,8 @@
 #pragma once
-// Cell-list neighbour search into a compressed (CSR) neighbour list.
+// Cell-list neighbour search into per-particle neighbour lists.
 //
-// Layout: offsets (n+1) and indices; pairs are stored for every "query" particle, pointing at any
+// Layout: per particle a start and a count into the index buffer of the thread that built its list
+// (4 bytes per pair, no second copy). Pairs are stored for every "query" particle, pointing at any
 // "target" particle within the radius (self excluded). Dummy boundary particles are targets but
 // never queries, which saves their rows. Distances are not stored (the kernels recompute them from
 // positions that move within a step; the list radius carries a skin for that). Rejected: storing
@@ -23,20 +24,21 @@ class NeighbourList {
              std::span<const std::uint8_t> second = {});
 
   std::span<const std::int32_t> of(std::size_t i) const {
-    return {indices_.data() + offsets_[i], indices_.data() + offsets_[i + 1]};
+    return {buf_[i / chunk_].data() + start_[i], static_cast<std::size_t>(count_[i])};
   }
-  std::size_t pairs() const { return indices_.size(); }
+  std::size_t pairs() const { return pairs_; }
   // Drops every entry j with drop[j] != 0 from every list, keeping the order (one pass over the
   // pairs, no search): for particles that left the scene's active set since the build.
   void drop_targets(std::span<const std::uint8_t> drop);
 
  private:
-  std::vector<std::int64_t> offsets_;
-  std::vector<std::int32_t> indices_;
   // cell list scratch
   std::vector<std::int32_t> cell_of_, cell_start_, sorted_;
-  std::vector<std::vector<std::int32_t>> buf_;  // per-thread lists during a build
+  // The lists: particle i's list is count_[i] entries from start_[i] in the buffer of the thread
+  // that built it, buf_[i / chunk_] (kept between builds: no allocation once they are large enough).
+  std::vector<std::vector<std::int32_t>> buf_;
   std::vector<std::int64_t> count_, start_;
+  std::size_t chunk_ = 1, pairs_ = 0;
 };
 
 }  // namespace scc::mps
