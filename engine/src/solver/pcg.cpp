@@ -44,6 +44,15 @@ class Partials {
   std::vector<double> v_;
 };
 
+// y_c = (A x_c)_i for the k interleaved columns of x.
+inline void row_product(const CsrView& A, long i, const double* x, int k, double* y) {
+  for (int e = A.outer[i]; e < A.outer[i + 1]; ++e) {
+    const double a = A.values[e];
+    const double* xj = x + static_cast<long>(A.inner[e]) * k;
+    for (int c = 0; c < k; ++c) y[c] += a * xj[c];
+  }
+}
+
 // q = A p and pq_c = p_c . q_c.
 template <class K>
 void spmv_dot(const CsrView& A, const Blocks& bl, const double* p, double* q, K kk, Partials& part, double* pq) {
@@ -52,11 +61,7 @@ void spmv_dot(const CsrView& A, const Blocks& bl, const double* p, double* q, K 
     double acc[kMaxWidth] = {};
     for (long i = r0; i < r1; ++i) {
       double y[kMaxWidth] = {};
-      for (int e = A.outer[i]; e < A.outer[i + 1]; ++e) {
-        const double a = A.values[e];
-        const double* pj = p + static_cast<long>(A.inner[e]) * k;
-        for (int c = 0; c < k; ++c) y[c] += a * pj[c];
-      }
+      row_product(A, i, p, k, y);
       for (int c = 0; c < k; ++c) {
         q[i * k + c] = y[c];
         acc[c] += p[i * k + c] * y[c];
@@ -76,11 +81,7 @@ void residual(const CsrView& A, const Blocks& bl, const Eigen::MatrixXd& B, cons
     double acc[kMaxWidth] = {};
     for (long i = r0; i < r1; ++i) {
       double y[kMaxWidth] = {};
-      for (int e = A.outer[i]; e < A.outer[i + 1]; ++e) {
-        const double a = A.values[e];
-        const double* xj = x + static_cast<long>(A.inner[e]) * k;
-        for (int c = 0; c < k; ++c) y[c] += a * xj[c];
-      }
+      row_product(A, i, x, k, y);
       for (int c = 0; c < k; ++c) {
         const double v = B(i, cols[c]) - y[c];
         r[i * k + c] = v;
