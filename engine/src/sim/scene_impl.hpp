@@ -46,7 +46,6 @@ struct Clock {
   long steps = 0;      // accepted steps
   double dt_last = 0;  // s, of the last accepted step
   double dt_limit = std::numeric_limits<double>::infinity();  // s, lowered by a rejected step
-  long rejected = 0;   // rejected attempts in all
 };
 
 // What a rejected step restores: the registry's state fields, wall and body poses, the clock.
@@ -71,7 +70,6 @@ struct Scene::Impl {
   mps::NeighbourList nbr;
   bool lists_valid = false;           // false: rebuild the lists before the next use
   bool lists_hidden = false;          // wall particles were hidden since the lists were made
-  long list_builds = 0;
   double max_speed_start = 0;         // m/s, fluid and moving walls at the start of the step
   std::unique_ptr<solver::LinearSolver> pressure_solver, viscosity_solver;
   Clock clock;

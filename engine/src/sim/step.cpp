@@ -62,7 +62,6 @@ StepReport Scene::step() {
       StepReport rep = s.advance(dt);
       s.remove_escaped(rep);
       rep.rejected = rejected;
-      s.clock.rejected += rejected;
       s.clock.dt_limit = std::min(s.def.dt_max, s.clock.dt_limit * s.def.dt_growth);
       return rep;
     } catch (const SolverError& e) {

@@ -50,7 +50,6 @@ bool Scene::Impl::update_neighbours(double step_motion) {
   p.x_list = p.position;
   lists_valid = true;
   lists_hidden = false;
-  ++list_builds;
   return true;
 }
 
