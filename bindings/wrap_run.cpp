@@ -14,11 +14,14 @@
 namespace scc::lua {
 
 // Keys of scene:run{} that are not RunDef parameters; read by scene_run.
-const LuaKey kRunLuaKeys[3] = {
+const LuaKey kRunLuaKeys[4] = {
     {"parameters", "table", "{}", "-", "name -> value written into the run metadata (with the sccflow --set values)"},
     {"on_step", "function", "none", "-",
      "function(info) after every step (info: the table of scene:step()); returning false stops the run"},
     {"probes", "table", "none", "-", "a probe series { every =, csv =, columns = } (below)"},
+    {"checkpoint", "table", "none", "-",
+     "{ file =, every = s simulated, wall_every = s of wall time }: sets checkpoint_file, checkpoint_every, "
+     "checkpoint_wall_every"},
 };
 
 namespace {
@@ -68,30 +71,23 @@ int scene_initialize(lua_State* L) {
 
 struct RunArgs {
   RunDef def;
-  // Probe series: column names ("t" first), one vector per column.
-  double probe_every = 0;
-  double next_probe = 0;
-  double last_probe = -HUGE_VAL;
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> series;
-  std::string csv_path;
-  std::unique_ptr<io::CsvSeries> csv;
+  ProbeSpec probes;  // columns without "t"
   RunReport report;
 };
 
 // Calls every probe column function (array table at `cols`) with the scene (stack index 1).
-void sample_probes(lua_State* L, RunArgs& a, int cols, double t) {
+std::vector<double> sample_probes(lua_State* L, const RunArgs& a, int cols) {
   std::vector<double> row;
-  row.reserve(a.columns.size());
-  row.push_back(t);
+  row.reserve(a.probes.columns.size());
   int top = lua_gettop(L);
-  for (std::size_t c = 1; c < a.columns.size(); ++c) {
-    lua_geti(L, cols, static_cast<lua_Integer>(c));
+  for (std::size_t c = 0; c < a.probes.columns.size(); ++c) {
+    const std::string& name = a.probes.columns[c];
+    lua_geti(L, cols, static_cast<lua_Integer>(c + 1));
     lua_pushvalue(L, 1);
     if (lua_pcall(L, 1, 1, 0) != LUA_OK) {
       std::string msg = lua_tostring(L, -1) ? lua_tostring(L, -1) : "error object is not a string";
       lua_settop(L, top);
-      throw CallbackError("probe '" + a.columns[c] + "': " + msg);
+      throw CallbackError("probe '" + name + "': " + msg);
     }
     double v = NAN;
     if (lua_type(L, -1) == LUA_TNUMBER) {
@@ -101,14 +97,12 @@ void sample_probes(lua_State* L, RunArgs& a, int cols, double t) {
     } else if (!lua_isnil(L, -1)) {
       std::string got = luaL_typename(L, -1);
       lua_settop(L, top);
-      throw CallbackError("probe '" + a.columns[c] + "': expected the function to return a number, got " + got);
+      throw CallbackError("probe '" + name + "': expected the function to return a number, got " + got);
     }
     lua_settop(L, top);
     row.push_back(v);
   }
-  for (std::size_t c = 0; c < row.size(); ++c) a.series[c].push_back(row[c]);
-  if (a.csv) a.csv->row(row);
-  a.last_probe = t;
+  return row;
 }
 
 // probes = { every = s, csv = path, columns = { name = fn, ... } or { {"name", fn}, ... } }
@@ -116,11 +110,12 @@ void sample_probes(lua_State* L, RunArgs& a, int cols, double t) {
 int read_probes(lua_State* L, int p, const char* fname, RunArgs& a) {
   const char* pname = "scene:run: probes";
   check_def_table(L, p, pname, {"every", "csv", "columns"});
-  a.probe_every = need_number(L, p, pname, "every", Range::positive());
-  a.csv_path = get_string(L, p, pname, "csv", a.csv_path);
+  a.probes.every = need_number(L, p, pname, "every", Range::positive());
+  a.probes.csv = get_string(L, p, pname, "csv", a.probes.csv);
   lua_newtable(L);
   int cols = lua_gettop(L);
-  a.columns.assign(1, "t");
+  std::vector<std::string>& columns = a.probes.columns;
+  columns.clear();
   if (lua_getfield(L, p, "columns") != LUA_TTABLE) type_error(L, pname, "columns", "a table of functions", -1);
   int c = lua_gettop(L);
   lua_Integer n = luaL_len(L, c);
@@ -132,8 +127,8 @@ int read_probes(lua_State* L, int p, const char* fname, RunArgs& a) {
       if (!lua_istable(L, e) || lua_geti(L, e, 1) != LUA_TSTRING || lua_geti(L, e, 2) != LUA_TFUNCTION)
         field_error(L, pname, "columns", "{name = function} or a list of {\"name\", function}",
                     "a list with a bad entry");
-      a.columns.push_back(lua_tostring(L, e + 1));
-      lua_rawseti(L, cols, static_cast<lua_Integer>(a.columns.size() - 1));
+      columns.push_back(lua_tostring(L, e + 1));
+      lua_rawseti(L, cols, static_cast<lua_Integer>(columns.size()));
       lua_settop(L, e - 1);
     }
   } else {
@@ -150,13 +145,12 @@ int read_probes(lua_State* L, int p, const char* fname, RunArgs& a) {
     std::sort(names.begin(), names.end());
     for (const std::string& name : names) {
       lua_getfield(L, c, name.c_str());
-      a.columns.push_back(name);
-      lua_rawseti(L, cols, static_cast<lua_Integer>(a.columns.size() - 1));
+      columns.push_back(name);
+      lua_rawseti(L, cols, static_cast<lua_Integer>(columns.size()));
     }
     lua_pop(L, 1);  // names
   }
   lua_pop(L, 1);  // columns
-  a.series.assign(a.columns.size(), {});
   return cols;
 }
 
@@ -178,6 +172,7 @@ int scene_run(lua_State* L) {
   const RunSettings& cli = run_settings();
   if (cli.max_steps >= 0) d.max_steps = d.max_steps < 0 ? cli.max_steps : std::min(d.max_steps, cli.max_steps);
   if (!cli.case_name.empty() && !has_field(L, 2, "case_name")) d.case_name = cli.case_name;
+  if (!cli.restart.empty() && !has_field(L, 2, "restart")) d.restart = cli.restart;
   d.progress = d.progress && !cli.quiet;
   d.parameters = cli.parameters;
   if (lua_getfield(L, 2, "parameters") != LUA_TNIL) {
@@ -190,6 +185,17 @@ int scene_run(lua_State* L) {
       d.parameters.emplace_back(lua_tostring(L, -3), lua_tostring(L, -1));
       lua_pop(L, 2);
     }
+  }
+  lua_pop(L, 1);
+  if (lua_getfield(L, 2, "checkpoint") != LUA_TNIL) {
+    const int c = lua_gettop(L);
+    const char* cname = "scene:run: checkpoint";
+    if (!lua_istable(L, c)) type_error(L, fname, "checkpoint", "a table {file =, every =, wall_every =}", c);
+    check_def_table(L, c, cname, {"file", "every", "wall_every"});
+    d.checkpoint_file = get_string(L, c, cname, "file", d.checkpoint_file);
+    if (d.checkpoint_file.empty()) field_error(L, cname, "file", "a file name", "an empty string");
+    if (has_field(L, c, "every")) d.checkpoint_every = need_number(L, c, cname, "every", Range::positive());
+    if (has_field(L, c, "wall_every")) d.checkpoint_wall_every = need_number(L, c, cname, "wall_every", Range::positive());
   }
   lua_pop(L, 1);
   int on_step = 0;
@@ -212,21 +218,16 @@ int scene_run(lua_State* L) {
     check_parameters(d);  // before any file or directory is made (Scene::run checks them too)
     BusyGuard guard(box);
     if (!d.output.empty()) ensure_parent_dir(d.output);
+    if (!d.checkpoint_file.empty()) ensure_parent_dir(d.checkpoint_file);
     if (cols) {
-      if (!a.csv_path.empty()) {
-        ensure_parent_dir(a.csv_path);
-        a.csv = std::make_unique<io::CsvSeries>(a.csv_path, a.columns);
-      }
-      double t0 = box.scene->time();
-      sample_probes(L, a, cols, t0);
-      a.next_probe = t0 + a.probe_every;
+      if (!a.probes.csv.empty()) ensure_parent_dir(a.probes.csv);
+      a.probes.sample = [&] {
+        std::vector<double> row = sample_probes(L, a, cols);
+        box.L = L;
+        return row;
+      };
     }
     StepCallback cb = [&](const StepReport& r) {
-      if (cols && r.time >= a.next_probe - 1e-9 * a.probe_every) {
-        sample_probes(L, a, cols, r.time);
-        box.L = L;
-        while (a.next_probe <= r.time + 1e-9 * a.probe_every) a.next_probe += a.probe_every;
-      }
       if (!on_step) return true;
       int top = lua_gettop(L);
       lua_pushvalue(L, on_step);
@@ -241,8 +242,7 @@ int scene_run(lua_State* L) {
       box.L = L;  // a scene method called from the callback (maybe in a coroutine) moved it
       return go;
     };
-    a.report = box.scene->run(d, cb);
-    if (cols && a.last_probe < box.scene->time()) sample_probes(L, a, cols, box.scene->time());
+    a.report = box.scene->run(d, on_step ? cb : StepCallback{}, cols ? &a.probes : nullptr);
   });
 
   const RunReport& r = a.report;
@@ -267,25 +267,29 @@ int scene_run(lua_State* L) {
   set_number(L, "t_viscosity", r.t_viscosity);
   set_number(L, "t_pressure", r.t_pressure);
   set_number(L, "t_other", r.t_other);
-  if (cols) {
-    lua_createtable(L, 0, static_cast<int>(a.columns.size()));
-    for (std::size_t c = 0; c < a.columns.size(); ++c) {
-      const std::vector<double>& s = a.series[c];
-      lua_createtable(L, static_cast<int>(s.size()), 0);
-      for (std::size_t i = 0; i < s.size(); ++i) {
-        lua_pushnumber(L, s[i]);
+  set_integer(L, "checkpoints", r.checkpoints);
+  if (r.restarted) {
+    lua_pushboolean(L, 1);
+    lua_setfield(L, -2, "restarted");
+  }
+  if (!r.probe_columns.empty()) {
+    lua_createtable(L, 0, static_cast<int>(r.probe_columns.size()));
+    for (std::size_t c = 0; c < r.probe_columns.size(); ++c) {
+      lua_createtable(L, static_cast<int>(r.probe_rows.size()), 0);
+      for (std::size_t i = 0; i < r.probe_rows.size(); ++i) {
+        lua_pushnumber(L, r.probe_rows[i][c]);
         lua_rawseti(L, -2, static_cast<lua_Integer>(i + 1));
       }
-      lua_setfield(L, -2, a.columns[c].c_str());
+      lua_setfield(L, -2, r.probe_columns[c].c_str());
     }
     lua_setfield(L, -2, "probes");
-    if (!a.csv_path.empty()) {
-      lua_pushstring(L, a.csv_path.c_str());
+    if (!r.probes_csv.empty()) {
+      lua_pushstring(L, r.probes_csv.c_str());
       lua_setfield(L, -2, "probes_csv");
     }
   }
-  a.series.clear();
-  a.csv.reset();  // closes the CSV file now
+  a.report = RunReport{};
+  a.probes = ProbeSpec{};
   return 1;
 }
 

@@ -40,6 +40,7 @@ struct RunSettings {
   int threads = 0;               // > 0: overrides SceneDef::threads (--threads)
   std::string output_dir = "out";  // scc.output_dir() (--out)
   std::string case_name;         // default RunDef::case_name (the script's file name)
+  std::string restart;           // default RunDef::restart (--restart FILE)
   std::vector<std::pair<std::string, std::string>> parameters;  // --set name=value, into run metadata
 };
 RunSettings& run_settings();
@@ -137,7 +138,7 @@ struct LuaKey {
   const char* doc;
 };
 extern const LuaKey kSceneLuaKeys[2];  // wrap_scene.cpp
-extern const LuaKey kRunLuaKeys[3];    // wrap_run.cpp
+extern const LuaKey kRunLuaKeys[4];    // wrap_run.cpp
 
 // The definition table at idx: unknown keys rejected (registry keys, aliases and the LuaKeys are
 // allowed), then every registry parameter read by its type and range (nil keeps the value in `d`),

@@ -31,6 +31,8 @@ const char* kUsage =
     "  --out DIR         output directory returned by scc.output_dir() (default: out)\n"
     "  --quiet           no progress line\n"
     "  --threads N       OpenMP threads for every scene (overrides the script)\n"
+    "  --restart FILE    continue the case from a checkpoint that scene:run wrote\n"
+    "                    (scene:run{checkpoint = {file =, every =}}); same script and --set\n"
     "  --help            this text\n"
     "\n"
     "environment: SCC_SCRIPTS  the scripts directory (default: the source tree's scripts/)\n"
@@ -43,6 +45,7 @@ struct Options {
   std::string out = "out";
   bool quiet = false;
   int threads = 0;
+  std::string restart;
   bool help = false;
 };
 
@@ -89,6 +92,10 @@ std::string parse(int argc, char** argv, Options& o) {
       long n = 0;
       if (!v || !parse_long(v, n) || n < 1) return "--threads: expected an integer >= 1";
       o.threads = static_cast<int>(n);
+    } else if (a == "--restart") {
+      const char* v = value(a.c_str());
+      if (!v || !*v) return "--restart: expected a checkpoint file";
+      o.restart = v;
     } else if (a == "--out") {
       const char* v = value(a.c_str());
       if (!v || !*v) return "--out: expected a directory";
@@ -195,6 +202,7 @@ int main(int argc, char** argv) {
   s.quiet = o.quiet;
   s.threads = o.threads;
   s.output_dir = o.out;
+  s.restart = o.restart;
   s.case_name = std::filesystem::path(o.script).stem().string();
   s.parameters = o.sets;
 

@@ -125,3 +125,81 @@ void write_dataset(hid_t group, const std::string& name, hid_t file_type, hid_t 
 }
 
 }  // namespace scc::io::h5
+
+namespace scc::io::h5 {
+
+Handle open_group(hid_t parent, const std::string& name, const std::string& path) {
+  return Handle(check_id(H5Gopen2(parent, name.c_str(), H5P_DEFAULT), "cannot open group " + name, path), H5Gclose);
+}
+
+bool has_link(hid_t parent, const std::string& name) {
+  const htri_t e = H5Lexists(parent, name.c_str(), H5P_DEFAULT);
+  H5Eclear2(H5E_DEFAULT);
+  return e > 0;
+}
+
+namespace {
+void read_scalar_attribute(hid_t obj, const std::string& name, hid_t mem_type, void* value, const std::string& path) {
+  Handle attr(check_id(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "cannot open attribute " + name, path), H5Aclose);
+  check(H5Aread(attr.get(), mem_type, value), "cannot read attribute " + name, path);
+}
+}  // namespace
+
+double read_double_attribute(hid_t obj, const std::string& name, const std::string& path) {
+  double v = 0;
+  read_scalar_attribute(obj, name, H5T_NATIVE_DOUBLE, &v, path);
+  return v;
+}
+
+std::int64_t read_int_attribute(hid_t obj, const std::string& name, const std::string& path) {
+  std::int64_t v = 0;
+  read_scalar_attribute(obj, name, H5T_NATIVE_INT64, &v, path);
+  return v;
+}
+
+std::string read_string_attribute(hid_t obj, const std::string& name, const std::string& path) {
+  Handle attr(check_id(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "cannot open attribute " + name, path), H5Aclose);
+  Handle type(check_id(H5Tcopy(H5T_C_S1), "cannot make string type", path), H5Tclose);
+  check(H5Tset_size(type.get(), H5T_VARIABLE), "cannot make string type", path);
+  check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "cannot make string type", path);
+  char* text = nullptr;
+  check(H5Aread(attr.get(), type.get(), &text), "cannot read attribute " + name, path);
+  std::string out = text ? text : "";
+  H5free_memory(text);
+  return out;
+}
+
+std::vector<hsize_t> dataset_dims(hid_t group, const std::string& name, const std::string& path) {
+  Handle dset(check_id(H5Dopen2(group, name.c_str(), H5P_DEFAULT), "cannot open dataset " + name, path), H5Dclose);
+  Handle space(check_id(H5Dget_space(dset.get()), "cannot read the shape of " + name, path), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  if (rank < 0) fail("cannot read the shape of " + name, path);
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+  return dims;
+}
+
+void read_dataset(hid_t group, const std::string& name, hid_t mem_type, std::size_t count, void* data,
+                  const std::string& path) {
+  const auto dims = dataset_dims(group, name, path);
+  std::size_t n = 1;
+  for (auto d : dims) n *= static_cast<std::size_t>(d);
+  if (n != count)
+    throw IoError("hdf5: dataset " + name + " holds " + std::to_string(n) + " values, expected " + std::to_string(count),
+                  path);
+  if (n == 0) return;
+  Handle dset(check_id(H5Dopen2(group, name.c_str(), H5P_DEFAULT), "cannot open dataset " + name, path), H5Dclose);
+  check(H5Dread(dset.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "cannot read dataset " + name, path);
+}
+
+std::vector<std::string> link_names(hid_t group, const std::string& path) {
+  std::vector<std::string> names;
+  auto collect = [](hid_t, const char* name, const H5L_info_t*, void* out) -> herr_t {
+    static_cast<std::vector<std::string>*>(out)->push_back(name);
+    return 0;
+  };
+  check(H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, nullptr, collect, &names), "cannot list a group", path);
+  return names;
+}
+
+}  // namespace scc::io::h5

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace scc::io::h5 {
 
@@ -58,5 +59,17 @@ void write_attribute(hid_t obj, const std::string& name, std::int64_t value, con
 // `file_type` is the stored type (e.g. H5T_IEEE_F64LE), `mem_type` the type of `data`.
 void write_dataset(hid_t group, const std::string& name, hid_t file_type, hid_t mem_type,
                    std::span<const hsize_t> dims, const void* data, const std::string& path);
+
+// Reading (checkpoints, a run writer that continues a file).
+Handle open_group(hid_t parent, const std::string& name, const std::string& path);
+bool has_link(hid_t parent, const std::string& name);
+double read_double_attribute(hid_t obj, const std::string& name, const std::string& path);
+std::int64_t read_int_attribute(hid_t obj, const std::string& name, const std::string& path);
+std::string read_string_attribute(hid_t obj, const std::string& name, const std::string& path);
+std::vector<hsize_t> dataset_dims(hid_t group, const std::string& name, const std::string& path);
+// Reads a whole dataset of `count` values (throws IoError if it holds another number).
+void read_dataset(hid_t group, const std::string& name, hid_t mem_type, std::size_t count, void* data,
+                  const std::string& path);
+std::vector<std::string> link_names(hid_t group, const std::string& path);  // sorted by name
 
 }  // namespace scc::io::h5

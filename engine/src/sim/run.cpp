@@ -57,36 +57,101 @@ void write_frame(io::RunWriter& w, const Scene& scene, bool rheology) {
 
 SCC_PARAM_REGISTRY_DEFINE(RunDef, SCC_RUN_PARAMETERS)
 
-RunReport Scene::run(const RunDef& d, const StepCallback& on_step) {
+// The run loop. Its schedule and totals live in the state (RunState), so a run continued from a
+// checkpoint (RunDef::restart) writes the same frames, probe rows and checkpoints as the run that
+// was never stopped. Per step: step -> totals -> probes -> on_step -> frame -> checkpoint ->
+// progress -> stop rules.
+RunReport Scene::run(const RunDef& d, const StepCallback& on_step, const ProbeSpec* probes) {
   check_parameters(d);  // SCC_RUN_PARAMETERS
+  if (probes && !(probes->every > 0)) throw ConfigError(expected("probes.every", "> 0", probes ? probes->every : 0));
   initialize();
   Impl& s = *impl_;
+  const int call = s.run_calls++;
+  if (!d.restart.empty() && call == 0 && !s.restored) s.read_checkpoint(d.restart);
+  // A restarted script passes again through the runs that had ended: they return their reports.
+  if (s.restored && call < static_cast<int>(s.finished.size())) {
+    RunReport done = s.finished[call];
+    done.restarted = true;
+    return done;
+  }
+  const bool resume = s.restored && s.run.in_progress && call == s.run.begun - 1;
+  if (s.restored && !resume && call != s.run.begun)
+    throw ConfigError("restart: the script's scene:run calls do not match the checkpoint's (call " +
+                      std::to_string(call + 1) + ", the checkpoint holds " + std::to_string(s.run.begun) + ")");
+  RunState& R = s.run;
   const double wall0 = omp_get_wtime();
-  RunReport rep;
+  if (!resume) {
+    R = RunState{};
+    R.begun = call + 1;
+    R.t_start = s.clock.time;
+    R.step0 = s.clock.steps;
+    R.next_frame = s.clock.time + d.output_every;
+    R.next_checkpoint = d.checkpoint_every > 0 ? s.clock.time + d.checkpoint_every : HUGE_VAL;
+  }
+  R.in_progress = true;
+  RunReport& rep = R.totals;
+  rep.restarted = resume;
   std::optional<io::RunWriter> writer;
   if (!d.output.empty()) {
-    writer.emplace(d.output, d.case_name, s.def.dim, s.def.spacing);
-    for (const auto& [k, v] : d.parameters) writer->set_parameter(k, v);
-    writer->set_attribute("t_end", d.t_end);
-    writer->set_attribute("stop", d.stop);
-    writer->set_attribute("particles", double(s.p.size()));
-    writer->set_attribute("fluid_particles", double(s.fluid_count));
-    writer->set_attribute("status", "running");
-    write_frame(*writer, *this, s.need_rheology);
+    if (resume) {
+      writer.emplace(d.output, io::RunWriter::Continue{R.frames});
+      writer->set_attribute("status", "running");
+    } else {
+      writer.emplace(d.output, d.case_name, s.def.dim, s.def.spacing);
+      for (const auto& [k, v] : d.parameters) writer->set_parameter(k, v);
+      writer->set_attribute("t_end", d.t_end);
+      writer->set_attribute("stop", d.stop);
+      writer->set_attribute("particles", double(s.p.size()));
+      writer->set_attribute("fluid_particles", double(s.fluid_count));
+      writer->set_attribute("status", "running");
+      write_frame(*writer, *this, s.need_rheology);
+      R.frames = writer->frames();
+      R.last_frame = s.clock.time;
+    }
   }
-  double last_frame = s.clock.time;
-  double next_frame = s.clock.time + d.output_every;
+  std::optional<io::CsvSeries> csv;
+  auto sample = [&] {
+    std::vector<double> row{s.clock.time};
+    const std::vector<double> v = probes->sample();
+    if (v.size() != probes->columns.size())
+      throw ConfigError("probes: expected " + std::to_string(probes->columns.size()) + " values, got " +
+                        std::to_string(v.size()));
+    row.insert(row.end(), v.begin(), v.end());
+    if (csv) csv->row(row);
+    R.probe_rows.push_back(std::move(row));
+    R.last_probe = s.clock.time;
+  };
+  if (probes) {
+    rep.probe_columns.assign(1, "t");
+    rep.probe_columns.insert(rep.probe_columns.end(), probes->columns.begin(), probes->columns.end());
+    if (!probes->csv.empty()) {
+      csv.emplace(probes->csv, rep.probe_columns);
+      for (const auto& row : R.probe_rows) csv->row(row);  // a continued run: the rows so far
+      rep.probes_csv = probes->csv;
+    }
+    if (!resume) {
+      sample();
+      R.next_probe = s.clock.time + probes->every;
+    }
+  }
+  auto checkpoint = [&] {
+    const double saved = R.wall_before;
+    R.wall_before += omp_get_wtime() - wall0;
+    rep.checkpoints += 1;
+    s.write_checkpoint(d.checkpoint_file);
+    R.wall_before = saved;
+  };
   // On a terminal the progress line is rewritten in place every progress_every seconds; into a file
   // or a pipe a line is written at most every 10 s of wall time (a long run's log stays readable).
   const bool tty = isatty(fileno(stderr)) != 0;
   const double progress_every = tty ? d.progress_every : std::max(d.progress_every, 10.0);
   double next_progress = wall0 + progress_every;
-  const double t_start = s.clock.time;
-  const long step0 = s.clock.steps;
+  double next_wall_checkpoint = d.checkpoint_wall_every > 0 ? wall0 + d.checkpoint_wall_every : HUGE_VAL;
+  const double t_start = R.t_start;
   try {
     while (true) {
       if (s.clock.time >= d.t_end - 1e-12) { rep.stop_reason = "time"; break; }
-      if (d.max_steps >= 0 && s.clock.steps - step0 >= d.max_steps) { rep.stop_reason = "steps"; break; }
+      if (d.max_steps >= 0 && s.clock.steps - R.step0 >= d.max_steps) { rep.stop_reason = "steps"; break; }
       const StepReport st = step();
       rep.viscosity_iterations += st.viscosity_iterations;
       rep.pressure_iterations += st.pressure_iterations;
@@ -98,13 +163,25 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step) {
       rep.t_viscosity += st.t_viscosity;
       rep.t_pressure += st.t_pressure;
       rep.t_other += st.t_other;
+      if (probes && s.clock.time >= R.next_probe - 1e-9 * probes->every) {
+        sample();
+        while (R.next_probe <= s.clock.time + 1e-9 * probes->every) R.next_probe += probes->every;
+      }
       const bool go_on = on_step ? on_step(st) : true;
-      if (writer && s.clock.time >= next_frame - 1e-12) {
+      if (writer && s.clock.time >= R.next_frame - 1e-12) {
         write_frame(*writer, *this, s.need_rheology);
-        last_frame = s.clock.time;
-        while (next_frame <= s.clock.time + 1e-12) next_frame += d.output_every;
+        R.frames = writer->frames();
+        R.last_frame = s.clock.time;
+        while (R.next_frame <= s.clock.time + 1e-12) R.next_frame += d.output_every;
       }
       const double now = omp_get_wtime();
+      // (none at the end time: the run's final checkpoint follows)
+      if (!d.checkpoint_file.empty() && s.clock.time < d.t_end - 1e-12 &&
+          (s.clock.time >= R.next_checkpoint - 1e-12 || now >= next_wall_checkpoint)) {
+        while (R.next_checkpoint <= s.clock.time + 1e-12) R.next_checkpoint += d.checkpoint_every;
+        checkpoint();
+        next_wall_checkpoint = d.checkpoint_wall_every > 0 ? omp_get_wtime() + d.checkpoint_wall_every : HUGE_VAL;
+      }
       if (d.progress && now >= next_progress) {
         const double done = (s.clock.time - t_start) / (d.t_end - t_start);
         const double left = done > 0 ? (now - wall0) * (1 - done) / done : NAN;
@@ -112,8 +189,8 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step) {
         if (rep.rejected > 0) std::snprintf(rej, sizeof rej, "  rejected %ld", rep.rejected);
         std::fprintf(stderr, "%st = %.4f / %.4g s  step %ld  dt %.2e s  |u|max %.3g m/s  iter v/p %d/%d%s  wall %s  left %s%s%s",
                      tty ? "\r\033[K" : "", s.clock.time, d.t_end, s.clock.steps, st.dt, st.max_speed,
-                     st.viscosity_iterations, st.pressure_iterations, rej, hms(now - wall0).c_str(), hms(left).c_str(),
-                     d.stop == "rest" ? " (or at rest)" : "", tty ? "" : "\n");
+                     st.viscosity_iterations, st.pressure_iterations, rej, hms(R.wall_before + now - wall0).c_str(),
+                     hms(left).c_str(), d.stop == "rest" ? " (or at rest)" : "", tty ? "" : "\n");
         std::fflush(stderr);
         s.progress_line_open = tty;
         next_progress = now + progress_every;
@@ -125,28 +202,41 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step) {
         if (ke_per_mass < d.rest_energy) { rep.stop_reason = "rest"; break; }
       }
     }
+    if (probes && R.last_probe < s.clock.time) sample();
   } catch (const std::exception& e) {
     if (s.progress_line_open) std::fputc('\n', stderr);
     s.progress_line_open = false;
     if (writer) {
       writer->set_attribute("status", std::string("error: ") + e.what());
-      writer->close(omp_get_wtime() - wall0);
+      writer->close(R.wall_before + omp_get_wtime() - wall0);
     }
     throw;
   }
-  rep.steps = s.clock.steps - step0;
+  rep.steps = s.clock.steps - R.step0;
   rep.time = s.clock.time;
-  rep.wall_time = omp_get_wtime() - wall0;
   if (writer) {
     // The final state, unless it is the last frame already (a repeated time confuses readers).
-    if (writer->frames() == 0 || s.clock.time > last_frame) write_frame(*writer, *this, s.need_rheology);
+    if (writer->frames() == 0 || s.clock.time > R.last_frame) write_frame(*writer, *this, s.need_rheology);
+    R.frames = writer->frames();
+    rep.frames = R.frames;
+    rep.output = writer->path();
+  }
+  rep.probe_rows = R.probe_rows;
+  R.in_progress = false;
+  rep.wall_time = R.wall_before + omp_get_wtime() - wall0;
+  s.finished.push_back(rep);
+  if (!d.checkpoint_file.empty()) {
+    rep.checkpoints += 1;
+    s.finished.back().checkpoints = rep.checkpoints;
+    s.write_checkpoint(d.checkpoint_file);
+  }
+  rep.wall_time = R.wall_before + omp_get_wtime() - wall0;
+  if (writer) {
     writer->set_attribute("status", "finished: " + rep.stop_reason);
     writer->set_attribute("steps", double(rep.steps));
     writer->set_attribute("removed_particles", double(s.removed_count));
     writer->set_attribute("removed_volume_m3", s.removed_volume);
     writer->close(rep.wall_time);
-    rep.frames = writer->frames();
-    rep.output = writer->path();
   }
   if (s.progress_line_open) std::fputc('\n', stderr);
   s.progress_line_open = false;
@@ -157,7 +247,9 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step) {
                  s.clock.time, rep.steps, rep.neighbour_builds, rep.rejected, removed, hms(rep.wall_time).c_str(),
                  rep.stop_reason.c_str());
   }
-  return rep;
+  RunReport out = rep;
+  R.totals = RunReport{};
+  return out;
 }
 
 }  // namespace scc

@@ -48,6 +48,40 @@ struct Clock {
   double dt_limit = std::numeric_limits<double>::infinity();  // s, lowered by a rejected step
 };
 
+// The schedule and the totals of the run in progress (Scene::run): part of the state, so a run
+// continued from a checkpoint writes its frames, probes and checkpoints at the same times.
+struct RunState {
+  int begun = 0;           // scene:run calls begun on this scene (the one in progress counts)
+  bool in_progress = false;
+  double t_start = 0;      // s, simulated time when the run began
+  long step0 = 0;          // accepted steps before the run began
+  double next_frame = 0, last_frame = -std::numeric_limits<double>::infinity();  // s
+  int frames = 0;          // frames in the run's file
+  double next_probe = 0, last_probe = -std::numeric_limits<double>::infinity();  // s
+  std::vector<std::vector<double>> probe_rows;  // t and the probe columns, one row per sample
+  double next_checkpoint = std::numeric_limits<double>::infinity();  // s, simulated
+  double wall_before = 0;  // s of wall time spent in the run before it was continued
+  RunReport totals;        // counters of the run so far
+};
+
+// The state of a simulation: everything the next step reads and a checkpoint holds. The scene's
+// definition (materials, walls' geometry and motion laws, restraints) is rebuilt by the case
+// script; the state is what the steps changed. Scene::Impl is a State plus the set-up and the
+// scratch of the step, so the stages read it by the same names.
+struct State {
+  Particles p;                     // every field of the registry (sim/particles.hpp)
+  std::vector<WallState> walls;    // members, pose (displacement) and velocity of each wall
+  std::vector<RigidBody> bodies;   // members and pose of each rigid cluster
+  Clock clock;                     // time, steps and the time-step controller
+  long fluid_count = 0;            // fluid particles in the run
+  long removed_count = 0;          // fluid particles taken out of the run (splashed out)
+  double removed_volume = 0;       // m^3 (per metre in 2D)
+  bool lists_valid = false;        // false: rebuild the lists before the next use (x_list holds
+                                   // the positions of the last build)
+  RunState run;                    // the run in progress
+  std::vector<RunReport> finished; // reports of the runs that ended (a restart returns them)
+};
+
 // What a rejected step restores: the registry's state fields, wall and body poses, the clock.
 struct StepUndo {
   Particles p;
@@ -58,32 +92,28 @@ struct StepUndo {
   Clock clock;
 };
 
-struct Scene::Impl {
+struct Scene::Impl : State {
   SceneDef def;
-  Particles p;
   std::vector<MaterialDef> materials;
-  std::vector<WallState> walls;
   std::vector<RebarRestraintDef> restraints;
-  std::vector<RigidBody> bodies;
   mps::Domain domain;
   mps::LatticeConstants lc;
   mps::NeighbourList nbr;
-  bool lists_valid = false;           // false: rebuild the lists before the next use
   bool lists_hidden = false;          // wall particles were hidden since the lists were made
   double max_speed_start = 0;         // m/s, fluid and moving walls at the start of the step
   std::unique_ptr<solver::LinearSolver> pressure_solver, viscosity_solver;
-  Clock clock;
   StepUndo undo;                      // the state before the step in progress
   bool progress_warnings = true;      // rejected steps reported on stderr
   bool progress_line_open = false;    // a progress line rewritten in place is on the terminal
   bool initialized = false;
+  bool restored = false;              // the state was read from a checkpoint (RunDef::restart)
+  int run_calls = 0;                  // Scene::run calls in this process
   double wall_density = 1000;         // density assigned to boundary particles in the PPE
   bool has_bounds = false;            // fluid must stay within the boundary particles' bounds
   Aabb bounds;                        // (no upper bound on the "up" axis: open tops)
   // What the scene's laws need (a scene runs only what it needs).
   bool need_rheology = false, need_normal_stress = false, need_strain = false, any_murata = false,
        any_motion = false;
-  long fluid_count = 0;
 
   // Scratch of the step, kept to avoid reallocation.
   std::vector<std::int32_t> unknown;  // particle -> unknown index, -1 if none
@@ -93,8 +123,6 @@ struct Scene::Impl {
   // once): the larger of the two matrices, about 1.5 kB per fluid particle in 3D, held once.
   LinearSystem system;
   std::vector<std::int32_t> escaped;    // fluid that went over the top of the formwork this step
-  long removed_count = 0;               // fluid particles taken out of the run (splashed out)
-  double removed_volume = 0;            // m^3 (per metre in 2D)
 
   void check_not_initialized(const char* what) const;
   // The nearest first-layer particle within 1.5 l0 of fluid particle i whose wall passes `accept`,
@@ -132,6 +160,9 @@ struct Scene::Impl {
     const double hi = -rij.dot(p.normal[j]) - dj;
     return 1.0 + dj / std::max(hi, 0.25 * def.spacing);
   }
+  // Checkpoints (sim/checkpoint.cpp): the State written to / read from an HDF5 file.
+  void write_checkpoint(const std::string& path) const;
+  void read_checkpoint(const std::string& path);
   void save_state(StepUndo& u) const;
   void restore_state(const StepUndo& u);
   StepReport advance(double dt);  // one attempt at a step of dt; throws on failure
@@ -139,6 +170,7 @@ struct Scene::Impl {
   void update_walls(double t_new, double dt);
   // Rebuilds the lists if needed (step_motion: the expected motion within the step, m); true if it did.
   bool update_neighbours(double step_motion);
+  void build_lists(const std::vector<Vec3>& at);  // the lists of the active particles at `at`
   void begin_system(LinearSystem& sys, const std::vector<Vec3>& pos, double re, int rhs) const;
   double choose_dt();  // also sets max_speed_start
   void compute_rheology(double dt);

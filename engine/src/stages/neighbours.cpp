@@ -37,20 +37,25 @@ bool Scene::Impl::update_neighbours(double step_motion) {
       return false;
     }
   }
-  // Fluid particles get neighbour lists; wall particles only when fluid is within reach of them
-  // (walls far from the concrete take no part in the step).
+  build_lists(p.position);
+  p.x_list = p.position;
+  return true;
+}
+
+// Fluid particles get neighbour lists; wall particles only when fluid is within reach of them
+// (walls far from the concrete take no part in the step). Hidden wall particles are left out.
+void Scene::Impl::build_lists(const std::vector<Vec3>& at) {
+  const std::size_t n = p.size();
   std::vector<std::uint8_t> query(n), target(n), walls_near(n);
-  for (long i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     target[i] = p.active[i];
     query[i] = p.active[i] && p.kind[i] == ParticleKind::fluid;
     walls_near[i] = p.active[i] && p.kind[i] == ParticleKind::wall;
   }
-  const double radius = std::max(def.re_laplacian, def.re_density) * def.spacing + skin;
-  nbr.build(p.position, query, target, radius, domain, walls_near);
-  p.x_list = p.position;
+  const double radius = std::max(def.re_laplacian, def.re_density) * def.spacing + def.neighbour_skin * def.spacing;
+  nbr.build(at, query, target, radius, domain, walls_near);
   lists_valid = true;
   lists_hidden = false;
-  return true;
 }
 
 }  // namespace scc

@@ -311,7 +311,8 @@ TEST_CASE("run_writer: an unwritable path throws IoError naming the path") {
     CHECK(std::string(e.what()).find(path) != std::string::npos);
     CHECK(e.path == path);
   }
-  // The directory exists but the file cannot be created there: HDF5 itself fails.
+  // A directory stands where the file should be: the file, made under a temporary name, cannot be
+  // renamed over it, and the error says so.
   const fs::path ro = dir / "is_a_directory.h5";
   fs::create_directories(ro);
   try {
@@ -319,7 +320,7 @@ TEST_CASE("run_writer: an unwritable path throws IoError naming the path") {
     FAIL("expected IoError");
   } catch (const scc::IoError& e) {
     CHECK(std::string(e.what()).find(ro.string()) != std::string::npos);
-    CHECK(std::string(e.what()).find("hdf5") != std::string::npos);
+    CHECK(std::string(e.what()).find("cannot rename") != std::string::npos);
   }
   const std::string csv = (dir / "plain_file" / "probe.csv").string();
   try {

@@ -1,16 +1,22 @@
 #pragma once
-// One HDF5 file per run, with an XDMF file beside it so ParaView opens the run directly.
+// One HDF5 run file per run, its frames beside it, and an XDMF file so ParaView opens the run.
 //
-// Layout of the HDF5 file:
-//   /meta (group) attributes: case (string), version (string), dim (int), spacing (double),
-//                             created (string, ISO time), wall_time_s (double, updated at close),
-//                             plus any string/double attribute given with set_attribute()
-//   /meta/parameters (group) one string attribute per parameter (name = value as given)
-//   /frames/NNNNN (group) attributes time (double), step (int); datasets
+// Layout:
+//   <stem>.h5  the run file:
+//     /meta (group) attributes: case (string), version (string), dim (int), spacing (double),
+//                   created (string, ISO time), wall_time_s (double, set at close; 0 while running),
+//                   frames_directory (string), plus any attribute given with set_attribute()
+//     /meta/parameters (group) one string attribute per parameter (name = value as given)
+//     /frames/NNNNN  an external link to the root group of <stem>.frames/NNNNN.h5
+//   <stem>.frames/NNNNN.h5  one frame: attributes time (double), step (int); datasets
 //        position (N x 3 double), velocity (N x 3 double), pressure (N double), kind (N int8)
 //        and every extra scalar field given in the frame (N double)
-// After each frame the HDF5 file is flushed and the XDMF file is rewritten whole, so a run that
-// stops (crash, error, Ctrl-C) leaves every frame written so far readable.
+// HDF5 follows the links itself: "/frames/00003/position" opens in the run file as if the frame
+// were inside it (h5py, ParaView through the XDMF file, h5dump with --follow-links... all do).
+// Kill-safe: no file is changed in place. A frame file is written under a temporary name and
+// renamed when whole; the run file is rewritten whole (temporary name, rename) after every frame
+// and attribute. A run killed at any moment (SIGKILL included) leaves a run file that opens and
+// lists only complete frames.
 #include <memory>
 #include <span>
 #include <string>
@@ -39,6 +45,11 @@ class RunWriter {
  public:
   // Creates (truncates) `path` (.h5) and `path` with .xmf. Throws IoError naming the path.
   RunWriter(const std::string& path, const std::string& case_name, int dim, double spacing);
+  // Continues the file a run wrote before it was stopped (restart from a checkpoint): keeps its
+  // first `keep_frames` frames, drops any later ones, and writes on from there. Throws IoError if
+  // the file is missing or holds fewer frames.
+  struct Continue { int keep_frames; };
+  RunWriter(const std::string& path, Continue c);
   ~RunWriter();  // closes; never throws
   RunWriter(const RunWriter&) = delete;
   RunWriter& operator=(const RunWriter&) = delete;

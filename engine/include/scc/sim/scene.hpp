@@ -154,7 +154,13 @@ struct StepReport {
   X(std::string, case_name, "case", "-", any(), "name in the metadata (under sccflow: the script's file name)")  \
   X(double, output_every, 0.1, "s", positive(), "simulated time between frames")                                  \
   X(bool, progress, true, "-", any(), "progress line on stderr (sccflow --quiet turns it off)")                   \
-  X(double, progress_every, 1.0, "s", positive(), "wall-clock time between progress lines")
+  X(double, progress_every, 1.0, "s", positive(), "wall-clock time between progress lines")                \
+  X(std::string, checkpoint_file, "", "-", any(),                                                                  \
+    "checkpoint (HDF5) written on the schedule below and at the end of the run; empty = none")                     \
+  X(double, checkpoint_every, 0.0, "s", at_least(0), "simulated time between checkpoints (0: not by simulated time)") \
+  X(double, checkpoint_wall_every, 0.0, "s", at_least(0), "wall-clock time between checkpoints (0: not by wall time)") \
+  X(std::string, restart, "", "-", any(),                                                                          \
+    "continue from this checkpoint (sccflow --restart FILE): the first run reads it, runs it finished are skipped")
 
 inline constexpr ParamAlias kRunAliases[] = {{"every", "output_every"}};
 
@@ -177,10 +183,25 @@ struct RunReport {
   long neighbour_builds = 0;  // steps that rebuilt the neighbour lists
   long removed = 0;           // fluid particles taken out of the run (went over the formwork's top)
   double t_neighbours = 0, t_rheology = 0, t_viscosity = 0, t_pressure = 0, t_other = 0;
+  std::vector<std::string> probe_columns;     // "t" and the probe columns (empty: no probes)
+  std::vector<std::vector<double>> probe_rows;  // one row per sample, in the columns' order
+  std::string probes_csv;                     // CSV written, if any
+  long checkpoints = 0;                       // checkpoints written
+  bool restarted = false;                     // continued from a checkpoint (or skipped: finished there)
 };
 
 // Called after every step; return false to stop the run.
 using StepCallback = std::function<bool(const StepReport&)>;
+
+// A probe series of a run: sampled at the run's start, every `every` seconds of simulated time and
+// at its end; the rows are part of the run's state (a continued run keeps them) and are written to
+// `csv` (if not empty) as they come.
+struct ProbeSpec {
+  double every = 0;                            // s, > 0
+  std::vector<std::string> columns;            // names, without the leading "t"
+  std::string csv;                             // CSV file, empty = none
+  std::function<std::vector<double>()> sample; // one value per column, at the present state
+};
 
 class Scene {
  public:
@@ -218,7 +239,10 @@ class Scene {
   void initialize();
 
   StepReport step();
-  RunReport run(const RunDef& def, const StepCallback& on_step = {});
+  RunReport run(const RunDef& def, const StepCallback& on_step = {}, const ProbeSpec* probes = nullptr);
+  // Writes the whole state (particles, walls, bodies, clock, the run in progress) to an HDF5 file,
+  // atomically (a temporary file renamed). Scene::run writes them on RunDef's checkpoint schedule.
+  void write_checkpoint(const std::string& path) const;
 
   double time() const;
   long steps() const;

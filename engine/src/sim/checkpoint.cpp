@@ -1,0 +1,353 @@
+// Checkpoints: the State (sim/scene_impl.hpp) written to and read from one HDF5 file, so a run
+// stopped at any step continues bit-identically (same thread count, the "cg" or "cholmod" solver;
+// "amg" sets its hierarchy up anew, so it continues within the solver tolerance instead).
+//
+// Layout (format "sccflow-checkpoint" version 1):
+//   /meta        attributes format, version, dim, spacing, created; clock_time, clock_steps,
+//                clock_dt_last, clock_dt_limit; fluid_count, removed_count, removed_volume,
+//                lists_valid
+//   /particles   one dataset per field of the registry that is not scratch (N or N x 3), and
+//                x_list (positions of the last neighbour-list build: the lists are rebuilt from
+//                them, so they hold the same pairs in the same order as in the run that wrote it)
+//   /walls/NNNNN attributes name; datasets members, displacement, velocity
+//   /bodies/NNNNN datasets members, local, mass, centre, orientation (w x y z), velocity, omega
+//   /run         the run in progress (RunState: schedule, totals, probe rows)
+//   /finished/NNNNN the reports of the runs that ended
+// The definition (materials, wall geometry and motion laws, restraints) is not in it: the case
+// script builds the scene again, and read_checkpoint checks that it is the same scene.
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <type_traits>
+
+#include "io/hdf5_handle.hpp"
+#include "scc/core/error.hpp"
+#include "scene_impl.hpp"
+
+namespace scc {
+namespace {
+
+namespace fs = std::filesystem;
+using io::h5::Handle;
+constexpr std::int64_t kVersion = 1;
+
+std::string index_name(std::size_t k) {
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "%05zu", k);
+  return buf;
+}
+
+template <class T>
+struct H5Types;
+template <> struct H5Types<double> { static hid_t file() { return H5T_IEEE_F64LE; } static hid_t mem() { return H5T_NATIVE_DOUBLE; } };
+template <> struct H5Types<std::int8_t> { static hid_t file() { return H5T_STD_I8LE; } static hid_t mem() { return H5T_NATIVE_INT8; } };
+template <> struct H5Types<std::uint8_t> { static hid_t file() { return H5T_STD_U8LE; } static hid_t mem() { return H5T_NATIVE_UINT8; } };
+template <> struct H5Types<std::int32_t> { static hid_t file() { return H5T_STD_I32LE; } static hid_t mem() { return H5T_NATIVE_INT32; } };
+template <> struct H5Types<std::int64_t> { static hid_t file() { return H5T_STD_I64LE; } static hid_t mem() { return H5T_NATIVE_INT64; } };
+template <> struct H5Types<ParticleKind> : H5Types<std::int8_t> {};
+
+// A vector of scalars or of Vec3 (N x 3) as one dataset.
+template <class T>
+void put(hid_t g, const std::string& name, const std::vector<T>& a, const std::string& path) {
+  if constexpr (std::is_same_v<T, Vec3>) {
+    const hsize_t dims[2] = {a.size(), 3};
+    io::h5::write_dataset(g, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dims, a.empty() ? nullptr : a.data()->data(), path);
+  } else {
+    const hsize_t dims[1] = {a.size()};
+    io::h5::write_dataset(g, name, H5Types<T>::file(), H5Types<T>::mem(), dims, a.data(), path);
+  }
+}
+
+template <class T>
+void get(hid_t g, const std::string& name, std::vector<T>& a, std::size_t n, const std::string& path) {
+  a.resize(n);
+  if constexpr (std::is_same_v<T, Vec3>) {
+    io::h5::read_dataset(g, name, H5T_NATIVE_DOUBLE, 3 * n, n ? a.data()->data() : nullptr, path);
+  } else {
+    io::h5::read_dataset(g, name, H5Types<T>::mem(), n, a.data(), path);
+  }
+}
+
+void put_vec(hid_t g, const std::string& name, const Vec3& v, const std::string& path) { put(g, name, std::vector<Vec3>{v}, path); }
+Vec3 get_vec(hid_t g, const std::string& name, const std::string& path) {
+  std::vector<Vec3> v;
+  get(g, name, v, 1, path);
+  return v[0];
+}
+
+void put_rows(hid_t g, const std::string& name, const std::vector<std::vector<double>>& rows, std::size_t cols,
+              const std::string& path) {
+  std::vector<double> flat;
+  for (const auto& r : rows) flat.insert(flat.end(), r.begin(), r.end());
+  const hsize_t dims[2] = {rows.size(), cols};
+  io::h5::write_dataset(g, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dims, flat.data(), path);
+}
+
+std::vector<std::vector<double>> get_rows(hid_t g, const std::string& name, const std::string& path) {
+  const auto dims = io::h5::dataset_dims(g, name, path);
+  if (dims.size() != 2) throw IoError("checkpoint: " + name + " is not a table", path);
+  std::vector<double> flat(dims[0] * dims[1]);
+  io::h5::read_dataset(g, name, H5T_NATIVE_DOUBLE, flat.size(), flat.data(), path);
+  std::vector<std::vector<double>> rows(dims[0]);
+  for (std::size_t r = 0; r < dims[0]; ++r) rows[r].assign(flat.begin() + r * dims[1], flat.begin() + (r + 1) * dims[1]);
+  return rows;
+}
+
+// The numbers of a RunReport, each once.
+#define SCC_RUN_REPORT_NUMBERS(X)                                                                          \
+  X(steps) X(time) X(wall_time) X(frames) X(viscosity_iterations) X(pressure_iterations) X(rejected)      \
+  X(neighbour_builds) X(removed) X(t_neighbours) X(t_rheology) X(t_viscosity) X(t_pressure) X(t_other)   \
+  X(checkpoints)
+
+void put_report(hid_t g, const RunReport& r, const std::string& path) {
+#define SCC_PUT(f) io::h5::write_attribute(g, #f, static_cast<double>(r.f), path);
+  SCC_RUN_REPORT_NUMBERS(SCC_PUT)
+#undef SCC_PUT
+  io::h5::write_attribute(g, "stop_reason", r.stop_reason, path);
+  io::h5::write_attribute(g, "output", r.output, path);
+  io::h5::write_attribute(g, "probes_csv", r.probes_csv, path);
+  std::string cols;
+  for (const auto& c : r.probe_columns) cols += (cols.empty() ? "" : "\n") + c;
+  io::h5::write_attribute(g, "probe_columns", cols, path);
+  put_rows(g, "probe_rows", r.probe_rows, r.probe_columns.size(), path);
+}
+
+void get_report(hid_t g, RunReport& r, const std::string& path) {
+#define SCC_GET(f) r.f = static_cast<decltype(r.f)>(io::h5::read_double_attribute(g, #f, path));
+  SCC_RUN_REPORT_NUMBERS(SCC_GET)
+#undef SCC_GET
+  r.stop_reason = io::h5::read_string_attribute(g, "stop_reason", path);
+  r.output = io::h5::read_string_attribute(g, "output", path);
+  r.probes_csv = io::h5::read_string_attribute(g, "probes_csv", path);
+  r.probe_columns.clear();
+  const std::string cols = io::h5::read_string_attribute(g, "probe_columns", path);
+  for (std::size_t a = 0; a < cols.size();) {
+    std::size_t b = cols.find('\n', a);
+    if (b == std::string::npos) b = cols.size();
+    r.probe_columns.push_back(cols.substr(a, b - a));
+    a = b + 1;
+  }
+  r.probe_rows = get_rows(g, "probe_rows", path);
+}
+
+}  // namespace
+
+void Scene::write_checkpoint(const std::string& path) const { impl_->write_checkpoint(path); }
+
+void Scene::Impl::write_checkpoint(const std::string& path) const {
+  io::h5::silence_error_printing();
+  const fs::path final_path(path);
+  if (final_path.has_parent_path()) {
+    std::error_code ec;
+    fs::create_directories(final_path.parent_path(), ec);
+    if (ec) throw IoError("checkpoint: cannot create directory " + final_path.parent_path().string(), path);
+  }
+  // Written beside the target and renamed over it: a kill leaves the old checkpoint or the new one.
+  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
+  try {
+    Handle fapl(io::h5::check_id(H5Pcreate(H5P_FILE_ACCESS), "cannot create property list", tmp), H5Pclose);
+    io::h5::check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18), "cannot set format", tmp);
+    Handle file(io::h5::check_id(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), "cannot create file", tmp),
+                H5Fclose);
+    {
+      Handle meta = io::h5::create_group(file.get(), "meta", tmp);
+      const hid_t m = meta.get();
+      io::h5::write_attribute(m, "format", std::string("sccflow-checkpoint"), tmp);
+      io::h5::write_attribute(m, "version", kVersion, tmp);
+      io::h5::write_attribute(m, "dim", std::int64_t{def.dim}, tmp);
+      io::h5::write_attribute(m, "spacing", def.spacing, tmp);
+      io::h5::write_attribute(m, "clock_time", clock.time, tmp);
+      io::h5::write_attribute(m, "clock_steps", std::int64_t{clock.steps}, tmp);
+      io::h5::write_attribute(m, "clock_dt_last", clock.dt_last, tmp);
+      io::h5::write_attribute(m, "clock_dt_limit", clock.dt_limit, tmp);
+      io::h5::write_attribute(m, "fluid_count", std::int64_t{fluid_count}, tmp);
+      io::h5::write_attribute(m, "removed_count", std::int64_t{removed_count}, tmp);
+      io::h5::write_attribute(m, "removed_volume", removed_volume, tmp);
+      io::h5::write_attribute(m, "lists_valid", std::int64_t{lists_valid}, tmp);
+      io::h5::write_attribute(m, "particles", std::int64_t(p.size()), tmp);
+    }
+    {
+      Handle g = io::h5::create_group(file.get(), "particles", tmp);
+      p.visit([&](const FieldInfo& f, const auto& a) {
+        if (f.role != FieldRole::scratch) put(g.get(), std::string(f.name), a, tmp);
+      });
+      if (lists_valid) put(g.get(), "x_list", p.x_list, tmp);
+    }
+    {
+      Handle g = io::h5::create_group(file.get(), "walls", tmp);
+      for (std::size_t k = 0; k < walls.size(); ++k) {
+        Handle w = io::h5::create_group(g.get(), index_name(k), tmp);
+        io::h5::write_attribute(w.get(), "name", walls[k].def.name, tmp);
+        put(w.get(), "members", walls[k].members, tmp);
+        put_vec(w.get(), "displacement", walls[k].displacement, tmp);
+        put_vec(w.get(), "velocity", walls[k].velocity, tmp);
+      }
+    }
+    {
+      Handle g = io::h5::create_group(file.get(), "bodies", tmp);
+      for (std::size_t k = 0; k < bodies.size(); ++k) {
+        const RigidBody& b = bodies[k];
+        Handle h = io::h5::create_group(g.get(), index_name(k), tmp);
+        put(h.get(), "members", b.members, tmp);
+        put(h.get(), "local", b.local, tmp);
+        put(h.get(), "mass", b.mass, tmp);
+        put_vec(h.get(), "centre", b.centre, tmp);
+        put(h.get(), "orientation", std::vector<double>{b.orientation.w(), b.orientation.x(), b.orientation.y(), b.orientation.z()}, tmp);
+        put_vec(h.get(), "velocity", b.velocity, tmp);
+        put_vec(h.get(), "omega", b.omega, tmp);
+      }
+    }
+    {
+      Handle g = io::h5::create_group(file.get(), "run", tmp);
+      const hid_t r = g.get();
+      io::h5::write_attribute(r, "begun", std::int64_t{run.begun}, tmp);
+      io::h5::write_attribute(r, "in_progress", std::int64_t{run.in_progress}, tmp);
+      io::h5::write_attribute(r, "t_start", run.t_start, tmp);
+      io::h5::write_attribute(r, "step0", std::int64_t{run.step0}, tmp);
+      io::h5::write_attribute(r, "next_frame", run.next_frame, tmp);
+      io::h5::write_attribute(r, "last_frame", run.last_frame, tmp);
+      io::h5::write_attribute(r, "frames_written", std::int64_t{run.frames}, tmp);
+      io::h5::write_attribute(r, "next_probe", run.next_probe, tmp);
+      io::h5::write_attribute(r, "last_probe", run.last_probe, tmp);
+      io::h5::write_attribute(r, "next_checkpoint", run.next_checkpoint, tmp);
+      io::h5::write_attribute(r, "wall_before", run.wall_before, tmp);
+      Handle t = io::h5::create_group(r, "totals", tmp);
+      RunReport totals = run.totals;
+      totals.probe_rows = run.probe_rows;
+      put_report(t.get(), totals, tmp);
+    }
+    {
+      Handle g = io::h5::create_group(file.get(), "finished", tmp);
+      for (std::size_t k = 0; k < finished.size(); ++k) {
+        Handle f = io::h5::create_group(g.get(), index_name(k), tmp);
+        put_report(f.get(), finished[k], tmp);
+      }
+    }
+    io::h5::check(file.reset(), "cannot close file", tmp);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw IoError("checkpoint: cannot rename " + tmp + " (" + ec.message() + ")", path);
+}
+
+void Scene::Impl::read_checkpoint(const std::string& path) {
+  io::h5::silence_error_printing();
+  if (!fs::exists(path)) throw IoError("restart: no checkpoint file", path);
+  Handle file(io::h5::check_id(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "cannot open checkpoint", path), H5Fclose);
+  auto mismatch = [&](const std::string& what) {
+    throw ConfigError("restart: the checkpoint " + path + " is not of this scene (" + what + ")");
+  };
+  Handle meta = io::h5::open_group(file.get(), "meta", path);
+  const hid_t m = meta.get();
+  if (!io::h5::has_link(file.get(), "particles") || io::h5::read_string_attribute(m, "format", path) != "sccflow-checkpoint")
+    throw IoError("restart: not an sccflow checkpoint", path);
+  if (io::h5::read_int_attribute(m, "version", path) != kVersion)
+    throw IoError("restart: checkpoint format version " + std::to_string(io::h5::read_int_attribute(m, "version", path)) +
+                      ", this sccflow reads version " + std::to_string(kVersion),
+                  path);
+  if (io::h5::read_int_attribute(m, "dim", path) != def.dim) mismatch("dim");
+  if (io::h5::read_double_attribute(m, "spacing", path) != def.spacing) mismatch("spacing");
+  const auto n = static_cast<std::size_t>(io::h5::read_int_attribute(m, "particles", path));
+
+  // The particles: the checkpoint's must be the scene's (by id), less those removed since.
+  Particles q;
+  Handle pg = io::h5::open_group(file.get(), "particles", path);
+  q.visit([&](const FieldInfo& f, auto& a) {
+    if (f.role != FieldRole::scratch) get(pg.get(), std::string(f.name), a, n, path);
+  });
+  const bool valid = io::h5::read_int_attribute(m, "lists_valid", path) != 0;
+  if (valid) get(pg.get(), "x_list", q.x_list, n, path);
+  else q.x_list.assign(n, Vec3::Zero());
+  q.u_star.assign(n, Vec3::Zero());
+  q.r_star.assign(n, Vec3::Zero());
+  {
+    std::size_t j = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      while (j < p.size() && p.id[j] != q.id[i]) ++j;
+      if (j == p.size()) mismatch("particle id " + std::to_string(q.id[i]) + " is not in the scene");
+      if (p.kind[j] != q.kind[i] || p.material[j] != q.material[i] || p.wall[j] != q.wall[i] || p.body[j] != q.body[i])
+        mismatch("particle id " + std::to_string(q.id[i]) + " differs in kind, material, wall or body");
+      ++j;
+    }
+  }
+  // Walls and bodies.
+  Handle wg = io::h5::open_group(file.get(), "walls", path);
+  if (io::h5::link_names(wg.get(), path).size() != walls.size()) mismatch("number of walls");
+  for (std::size_t k = 0; k < walls.size(); ++k) {
+    Handle w = io::h5::open_group(wg.get(), index_name(k), path);
+    if (io::h5::read_string_attribute(w.get(), "name", path) != walls[k].def.name) mismatch("wall " + walls[k].def.name);
+    const auto count = io::h5::dataset_dims(w.get(), "members", path).at(0);
+    if (count != walls[k].members.size()) mismatch("members of wall " + walls[k].def.name);
+    get(w.get(), "members", walls[k].members, count, path);
+    walls[k].displacement = get_vec(w.get(), "displacement", path);
+    walls[k].velocity = get_vec(w.get(), "velocity", path);
+  }
+  Handle bg = io::h5::open_group(file.get(), "bodies", path);
+  if (io::h5::link_names(bg.get(), path).size() != bodies.size()) mismatch("number of bodies");
+  for (std::size_t k = 0; k < bodies.size(); ++k) {
+    RigidBody& b = bodies[k];
+    Handle h = io::h5::open_group(bg.get(), index_name(k), path);
+    const auto count = io::h5::dataset_dims(h.get(), "members", path).at(0);
+    if (count != b.members.size()) mismatch("members of body " + std::to_string(k + 1));
+    get(h.get(), "members", b.members, count, path);
+    get(h.get(), "local", b.local, count, path);
+    get(h.get(), "mass", b.mass, count, path);
+    b.centre = get_vec(h.get(), "centre", path);
+    std::vector<double> q4;
+    get(h.get(), "orientation", q4, 4, path);
+    b.orientation = Eigen::Quaterniond(q4[0], q4[1], q4[2], q4[3]);
+    b.velocity = get_vec(h.get(), "velocity", path);
+    b.omega = get_vec(h.get(), "omega", path);
+  }
+  // The clock, the counters, the run.
+  clock.time = io::h5::read_double_attribute(m, "clock_time", path);
+  clock.steps = io::h5::read_int_attribute(m, "clock_steps", path);
+  clock.dt_last = io::h5::read_double_attribute(m, "clock_dt_last", path);
+  clock.dt_limit = io::h5::read_double_attribute(m, "clock_dt_limit", path);
+  fluid_count = io::h5::read_int_attribute(m, "fluid_count", path);
+  removed_count = io::h5::read_int_attribute(m, "removed_count", path);
+  removed_volume = io::h5::read_double_attribute(m, "removed_volume", path);
+  Handle rg = io::h5::open_group(file.get(), "run", path);
+  const hid_t r = rg.get();
+  run = RunState{};
+  run.begun = static_cast<int>(io::h5::read_int_attribute(r, "begun", path));
+  run.in_progress = io::h5::read_int_attribute(r, "in_progress", path) != 0;
+  run.t_start = io::h5::read_double_attribute(r, "t_start", path);
+  run.step0 = io::h5::read_int_attribute(r, "step0", path);
+  run.next_frame = io::h5::read_double_attribute(r, "next_frame", path);
+  run.last_frame = io::h5::read_double_attribute(r, "last_frame", path);
+  run.frames = static_cast<int>(io::h5::read_int_attribute(r, "frames_written", path));
+  run.next_probe = io::h5::read_double_attribute(r, "next_probe", path);
+  run.last_probe = io::h5::read_double_attribute(r, "last_probe", path);
+  run.next_checkpoint = io::h5::read_double_attribute(r, "next_checkpoint", path);
+  run.wall_before = io::h5::read_double_attribute(r, "wall_before", path);
+  {
+    Handle t = io::h5::open_group(r, "totals", path);
+    get_report(t.get(), run.totals, path);
+    run.probe_rows = std::move(run.totals.probe_rows);
+    run.totals.probe_rows.clear();
+  }
+  Handle fg = io::h5::open_group(file.get(), "finished", path);
+  finished.assign(io::h5::link_names(fg.get(), path).size(), RunReport{});
+  for (std::size_t k = 0; k < finished.size(); ++k) {
+    Handle f = io::h5::open_group(fg.get(), index_name(k), path);
+    get_report(f.get(), finished[k], path);
+  }
+
+  // Commit: the particles replace the scene's; the lists are rebuilt from x_list before the next
+  // step (the same pairs in the same order as the run that wrote the checkpoint had).
+  p = std::move(q);
+  lists_valid = false;
+  lists_hidden = false;
+  if (valid) build_lists(p.x_list);
+  restored = true;
+}
+
+}  // namespace scc
