@@ -1,0 +1,88 @@
+-- Checkpoint and restart from a case script: scene:run{checkpoint = {...}} and sccflow --restart.
+-- A case stopped by an error in its second run (as a kill would stop it) and continued from its
+-- checkpoint ends with the probe CSV and final state of the case that ran through; bad
+-- checkpoint tables and a missing checkpoint file give clear errors.
+local bindir = os.getenv("SCC_BINARY_DIR")
+assert(bindir, "SCC_BINARY_DIR must name the build directory (tests/CMakeLists.txt sets it)")
+local sccflow = bindir .. "/sccflow"
+local scc = require "scc"
+
+local tmp = os.tmpname()
+local function write(path, text)
+  local f = assert(io.open(path, "w"))
+  f:write(text)
+  f:close()
+end
+local function read(path)
+  local f = io.open(path, "r")
+  if not f then return nil end
+  local s = f:read("a")
+  f:close()
+  return s
+end
+local function run(args)
+  local _, how, code = os.execute(("%q %s >%q 2>%q"):format(sccflow, args, tmp .. ".out", tmp .. ".err"))
+  assert(how == "exit", "sccflow did not exit normally")
+  return code, read(tmp .. ".out"), read(tmp .. ".err")
+end
+
+-- A two-stage case: a 2D Bingham column collapses; the second run's probes go to a CSV, its
+-- final fields to a text file; params.fail_at makes the second run fail after that time.
+local case = tmp .. "_case.lua"
+write(case, [[
+local scc = require "scc"
+local g = scc.geometry
+local dir = params.dir
+local scene = scc.scene{ dim = 2, spacing = 0.01, threads = 1 }
+local tank = g.open_box{ min = { 0, 0 }, max = { 0.4, 0.3 } }
+scene:walls(tank, { name = "tank" })
+local m = scene:material{ name = "paste", density = 2300, model = "bingham", yield_stress = 20,
+                          plastic_viscosity = 10 }
+scene:fill(g.box{ min = { 0, 0 }, max = { 0.12, 0.15 } }, m, { formwork = tank })
+local ck = { file = dir .. "/case.ckpt.h5", every = 0.02 }
+scene:run{ t_end = 0.03, checkpoint = ck, output = dir .. "/stage1.h5", every = 0.01 }
+local fail_at = params.fail_at or math.huge
+local r = scene:run{ t_end = 0.08, checkpoint = ck, output = dir .. "/stage2.h5", every = 0.01,
+  probes = { every = 0.005, csv = dir .. "/probes.csv",
+             columns = { front = function(s) return s:flow_front{ axis = "x", sign = 1 } end } },
+  on_step = function(info) if info.time > fail_at then error("stopped at " .. info.time) end end }
+local f = assert(io.open(dir .. "/final.txt", "w"))
+for _, x in ipairs(scene:field("position", "fluid", { flat = true })) do f:write(("%.17g\n"):format(x)) end
+for _, v in ipairs(scene:field("pressure", "fluid")) do f:write(("%.17g\n"):format(v)) end
+f:write(("restarted %s steps %d\n"):format(tostring(r.restarted), r.steps))
+f:close()
+]])
+
+local ref, cut = tmp .. "_ref", tmp .. "_cut"
+os.execute(("mkdir -p %q %q"):format(ref, cut))
+local code, _, err = run(("%q --quiet --set dir=%s"):format(case, ref))
+assert(code == 0, err)
+code, _, err = run(("%q --quiet --set dir=%s --set fail_at=0.065"):format(case, cut))
+assert(code == 1 and err:find("stopped at", 1, true), "the cut run should fail in its second run: " .. tostring(err))
+assert(read(cut .. "/final.txt") == nil)
+code, _, err = run(("%q --quiet --set dir=%s --restart %s/case.ckpt.h5"):format(case, cut, cut))
+assert(code == 0, err)
+local a, b = read(ref .. "/final.txt"), read(cut .. "/final.txt")
+assert(b:find("restarted true", 1, true), b)
+assert(a:gsub("restarted %a+", "") == b:gsub("restarted %a+", ""), "final state after the restart differs")
+assert(read(ref .. "/probes.csv") == read(cut .. "/probes.csv"), "probe CSV after the restart differs")
+
+-- errors
+local scene = scc.scene{ dim = 2, spacing = 0.01 }
+local tank = scc.geometry.open_box{ min = { 0, 0 }, max = { 0.2, 0.2 } }
+scene:walls(tank, { name = "tank" })
+scene:fill(scc.geometry.box{ min = { 0, 0 }, max = { 0.05, 0.05 } },
+           scene:material{ name = "w", density = 1000, model = "newtonian", viscosity = 1 }, { formwork = tank })
+local function fails(fn, expected)
+  local ok, e = pcall(fn)
+  assert(not ok, expected .. ": expected an error, got none")
+  assert(tostring(e):find(expected, 1, true), ("error %q does not contain %q"):format(tostring(e), expected))
+end
+fails(function() scene:run{ t_end = 0.01, checkpoint = "x.h5" } end, "checkpoint")
+fails(function() scene:run{ t_end = 0.01, checkpoint = { file = "x.h5", every = -1 } } end, "every")
+fails(function() scene:run{ t_end = 0.01, checkpoint = { file = "x.h5", often = 1 } } end, "often")
+fails(function() scene:run{ t_end = 0.01, restart = tmp .. "_none.h5", progress = false } end,
+      "restart: no checkpoint file")
+os.execute(("rm -rf %q %q"):format(ref, cut))
+os.remove(case)
+print("test_restart: ok")
