@@ -80,6 +80,7 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step, const ProbeSp
                       std::to_string(call + 1) + ", the checkpoint holds " + std::to_string(s.run.begun) + ")");
   RunState& R = s.run;
   const double wall0 = omp_get_wtime();
+  s.retries_override = d.on_fault == "stop" ? 0 : -1;
   if (!resume) {
     R = RunState{};
     R.begun = call + 1;
@@ -204,14 +205,41 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step, const ProbeSp
     }
     if (probes && R.last_probe < s.clock.time) sample();
   } catch (const std::exception& e) {
+    s.retries_override = -1;
     if (s.progress_line_open) std::fputc('\n', stderr);
     s.progress_line_open = false;
+    // A failed step left the state as it was before it (the step is a transaction): that last good
+    // state is written as a frame (its derived fields are those of the failed attempt) and, with
+    // a checkpoint file, as a checkpoint to continue from (with a smaller dt_max, say).
+    const bool fault = dynamic_cast<const NumericalError*>(&e) || dynamic_cast<const SolverError*>(&e);
     if (writer) {
-      writer->set_attribute("status", std::string("error: ") + e.what());
-      writer->close(R.wall_before + omp_get_wtime() - wall0);
+      try {
+        if (fault && s.clock.time > R.last_frame) {
+          write_frame(*writer, *this, s.need_rheology);
+          R.frames = writer->frames();
+          R.last_frame = s.clock.time;
+        }
+        if (fault) {
+          writer->set_attribute("fault", e.what());
+          writer->set_attribute("fault_time", s.clock.time);
+          writer->set_attribute("fault_step", double(s.clock.steps + 1));
+        }
+        writer->set_attribute("status", std::string("error: ") + e.what());
+        writer->close(R.wall_before + omp_get_wtime() - wall0);
+      } catch (const std::exception& w) {
+        std::fprintf(stderr, "warning: could not record the error in %s: %s\n", d.output.c_str(), w.what());
+      }
+    }
+    if (fault && !d.checkpoint_file.empty()) {
+      try {
+        checkpoint();
+      } catch (const std::exception& w) {
+        std::fprintf(stderr, "warning: could not write the checkpoint %s: %s\n", d.checkpoint_file.c_str(), w.what());
+      }
     }
     throw;
   }
+  s.retries_override = -1;
   rep.steps = s.clock.steps - R.step0;
   rep.time = s.clock.time;
   if (writer) {

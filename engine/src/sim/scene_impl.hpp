@@ -108,6 +108,7 @@ struct Scene::Impl : State {
   bool initialized = false;
   bool restored = false;              // the state was read from a checkpoint (RunDef::restart)
   int run_calls = 0;                  // Scene::run calls in this process
+  int retries_override = -1;          // >= 0: replaces def.max_retries (RunDef::on_fault = "stop")
   double wall_density = 1000;         // density assigned to boundary particles in the PPE
   bool has_bounds = false;            // fluid must stay within the boundary particles' bounds
   Aabb bounds;                        // (no upper bound on the "up" axis: open tops)

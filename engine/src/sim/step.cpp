@@ -76,7 +76,8 @@ StepReport Scene::step() {
 void Scene::Impl::reject(const Error& e, double& dt, int& rejected) {
   restore_state(undo);
   const double next = 0.5 * dt;
-  if (rejected >= def.max_retries || next < def.dt_min) {
+  const int max_retries = retries_override >= 0 ? retries_override : def.max_retries;
+  if (rejected >= max_retries || next < def.dt_min) {
     if (rejected == 0) throw;
     const std::string note = " (the step was rejected " + std::to_string(rejected + 1) + " times, dt down to " +
                              format_number(dt) + " s)";

@@ -120,6 +120,18 @@ void Scene::Impl::check_state() {
                            (std::isfinite(s) ? " above max_speed" : " (not finite)") +
                            "; the step is unstable: lower dt_max or courant, or check the material constants");
     }
+    // A jump of more than max_step_motion l0 in one step (from the position saved at its start).
+    if (i < undo.p.position.size()) {
+      const double moved = domain.delta(undo.p.position[i], p.position[i]).norm();
+      if (moved > def.max_step_motion * def.spacing) {
+        char buf[200];
+        std::snprintf(buf, sizeof buf, "step %ld (t = %.6g s): fluid particle %zu of material '%s' moved %.3g l0 in one step, to ",
+                      clock.steps, clock.time, i, materials[p.material[i]].name.c_str(), moved / def.spacing);
+        throw NumericalError(std::string(buf) + format_vec(p.position[i]) + " (more than max_step_motion = " +
+                             format_number(def.max_step_motion) + " l0; velocity " + format_vec(p.velocity[i]) +
+                             "): the step is unstable");
+      }
+    }
     bool below = false;
     // Just beyond the outermost boundary particles on a side: a splash over the top, or a leak.
     if (const int k = outside_bounds(p.position[i], 0.0, below); k >= 0 && k != up && p.body[i] < 0 &&

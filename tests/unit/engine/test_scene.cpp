@@ -1,5 +1,10 @@
 // Scene-level checks on a small 2D tank built by hand (no geometry library).
 #include <doctest/doctest.h>
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
 
 #include "scc/core/error.hpp"
 #include "scc/sim/scene.hpp"
@@ -326,7 +331,8 @@ TEST_CASE("a heavy body sinks at a steady speed") {
 namespace {
 // A free-falling 2D drop (no walls): after the first step from rest every particle moves at about
 // g dt, so max_speed decides whether a step of a given dt is accepted.
-std::unique_ptr<Scene> falling_drop(double dt_max, double max_speed, int max_retries, int solver_iterations = 5000) {
+std::unique_ptr<Scene> falling_drop(double dt_max, double max_speed, int max_retries, int solver_iterations = 5000,
+                                    double max_step_motion = 1.0) {
   SceneDef d;
   d.dim = 2;
   d.spacing = 0.01;
@@ -337,6 +343,7 @@ std::unique_ptr<Scene> falling_drop(double dt_max, double max_speed, int max_ret
   d.max_speed = max_speed;
   d.max_retries = max_retries;
   d.solver_max_iterations = solver_iterations;
+  d.max_step_motion = max_step_motion;
   auto s = std::make_unique<Scene>(d);
   std::vector<Vec3> x;
   for (int i = 0; i < 6; ++i)
@@ -375,3 +382,61 @@ TEST_CASE("a rejected step leaves the state as it was") {
   CHECK(same);
 }
 
+
+TEST_CASE("a run that fails writes its last good state as a frame and records the fault") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("scc_fault_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  // Free fall: |u| passes max_speed = 0.2 m/s after about 0.02 s, whatever the retries do.
+  auto s = falling_drop(0.005, 0.2, 2);
+  RunDef d;
+  d.t_end = 1;
+  d.output = (dir / "fault.h5").string();
+  d.output_every = 10;  // only the first frame on schedule
+  d.progress = false;
+  d.checkpoint_file = (dir / "fault.ckpt.h5").string();
+  CHECK_THROWS_WITH_AS(s->run(d), doctest::Contains("rejected 3 times"), NumericalError);
+  const double t_good = s->time();
+  CHECK(t_good > 0.01);
+  hid_t f = H5Fopen(d.output.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  REQUIRE(f >= 0);
+  auto attr = [&](const char* obj, const char* name) {
+    double v = NAN;
+    hid_t a = H5Aopen_by_name(f, obj, name, H5P_DEFAULT, H5P_DEFAULT);
+    if (a >= 0) {
+      H5Aread(a, H5T_NATIVE_DOUBLE, &v);
+      H5Aclose(a);
+    }
+    return v;
+  };
+  CHECK(attr("/frames/00001", "time") == t_good);  // the last good state, after the scheduled frame 0
+  CHECK(attr("/meta", "fault_time") == t_good);
+  CHECK(attr("/meta", "fault_step") == double(s->steps() + 1));
+  CHECK(H5Aexists_by_name(f, "/meta", "fault", H5P_DEFAULT) > 0);
+  H5Fclose(f);
+  CHECK(fs::exists(d.checkpoint_file));  // the last good state, to continue from
+  // on_fault = "stop": no retry, the first failure ends the run
+  auto t = falling_drop(0.005, 0.2, 2);
+  d.on_fault = "stop";
+  d.output.clear();
+  d.checkpoint_file.clear();
+  try {
+    t->run(d);
+    FAIL("expected a NumericalError");
+  } catch (const NumericalError& e) {
+    CHECK(std::string(e.what()).find("rejected") == std::string::npos);
+    CHECK(std::string(e.what()).find("above max_speed") != std::string::npos);
+  }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a particle that jumps more than max_step_motion fails the step") {
+  // Free fall at dt = 10 ms: the first step moves a particle g dt^2 = 1e-3 m = 0.1 l0, the second
+  // 0.2 l0; a limit of 0.15 l0 lets the first pass and fails the second.
+  auto s = falling_drop(0.01, 100, 0, 5000, 0.15);
+  CHECK_NOTHROW(s->step());
+  CHECK_THROWS_WITH_AS(s->step(), doctest::Contains("l0 in one step"), NumericalError);
+  auto t = falling_drop(0.01, 100, 0, 5000, 0.25);
+  CHECK_NOTHROW(t->step());
+  CHECK_NOTHROW(t->step());
+}

@@ -54,7 +54,9 @@ namespace scc {
   X(int, amg_reuse, 10, "-", at_least(1), "amg: solves that may share one multigrid hierarchy")                  \
   X(int, solver_max_iterations, 5000, "-", above(0), "iteration limit of cg")                                     \
   X(Vec3, body_force, Vec3::Zero(), "m/s^2", finite(), "extra acceleration (a pressure-gradient stand-in for channel flows)") \
-  X(double, max_speed, 100.0, "m/s", positive(), "a particle faster than this stops the run (NumericalError)")   \
+  X(double, max_speed, 100.0, "m/s", positive(), "a particle faster than this fails the step (NumericalError)")  \
+  X(double, max_step_motion, 1.0, "l0", positive(),                                                                \
+    "a fluid particle that moves farther than this in one step fails the step (NumericalError)")                  \
   X(int, threads, 0, "-", at_least(0), "OpenMP threads, 0 = the OpenMP default (all cores; docs/benchmarks.md)")
 
 inline constexpr ParamAlias kSceneAliases[] = {{"tolerance", "solver_tolerance"},
@@ -159,6 +161,9 @@ struct StepReport {
     "checkpoint (HDF5) written on the schedule below and at the end of the run; empty = none")                     \
   X(double, checkpoint_every, 0.0, "s", at_least(0), "simulated time between checkpoints (0: not by simulated time)") \
   X(double, checkpoint_wall_every, 0.0, "s", at_least(0), "wall-clock time between checkpoints (0: not by wall time)") \
+  X(std::string, on_fault, "retry", "-", one_of("retry|stop"),                                                    \
+    "a failed step (solver, NaN, runaway or jumping particle): retry it with half the dt (up to the scene's "      \
+    "max_retries) or stop at once; either way a run that stops writes its last good state as a frame")            \
   X(std::string, restart, "", "-", any(),                                                                          \
     "continue from this checkpoint (sccflow --restart FILE): the first run reads it, runs it finished are skipped")
 
