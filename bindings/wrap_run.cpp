@@ -268,6 +268,15 @@ int scene_run(lua_State* L) {
   set_number(L, "t_pressure", r.t_pressure);
   set_number(L, "t_other", r.t_other);
   set_integer(L, "checkpoints", r.checkpoints);
+  if (!std::isnan(r.steady_since)) set_number(L, "steady_since", r.steady_since);
+  if (!r.steady_rates.empty()) {
+    lua_createtable(L, static_cast<int>(r.steady_rates.size()), 0);
+    for (std::size_t k = 0; k < r.steady_rates.size(); ++k) {
+      lua_pushnumber(L, r.steady_rates[k]);
+      lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+    }
+    lua_setfield(L, -2, "steady_rates");
+  }
   if (r.restarted) {
     lua_pushboolean(L, 1);
     lua_setfield(L, -2, "restarted");

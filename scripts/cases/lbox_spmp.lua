@@ -48,10 +48,11 @@ end
 local heights = per_sample(function(s) return lbox.heights(s, info) end)
 local flow_state = per_sample(lbox.flow_state)
 
-local watch = lbox.rest_watch(scene, info, { speed = rest_speed, window = rest_window,
-                                             after = info.options.gate_time })
+-- The rest rule is the engine's stop = "steady" on the probe rows (so a run continued from a
+-- checkpoint stops where the run never stopped would).
 local result = scene:run{
-  t_end = t_end, on_step = watch.on_step,
+  t_end = t_end, stop = "steady", steady_rate = rest_speed, steady_window = rest_window,
+  steady_after = info.options.gate_time, steady_columns = "h_I,h_II,h_III,h_IV,front",
   output = out, every = 0.25, case_name = "lbox_spmp_" .. series,
   probes = { every = 0.1, csv = scc.output_dir("lbox_spmp_" .. series .. "_heights.csv"),
              columns = {
@@ -66,11 +67,12 @@ local result = scene:run{
              } },
 }
 local h = lbox.heights(scene, info)
-if watch.rest_since then
+if result.stop_reason == "steady" then
   print(string.format("flow stopped at t = %.2f s (front and heights below %.3g m/s over %.3g s); run ended at %.2f s",
-                      watch.rest_since, rest_speed, rest_window, result.time))
+                      result.steady_since, rest_speed, rest_window, result.time))
 else
-  local r = watch.rates
+  local r = result.steady_rates or {}
+  r = { r[1], r[2], r[3], r[4], r[5] }
   for k = 1, 5 do r[k] = r[k] or 0 / 0 end  -- nan: the run ended before a full window
   print(string.format("flow NOT stopped by t_end = %.2f s: rates over the last %.3g s [mm/s] I %.2f II %.2f III %.2f IV %.2f front %.2f",
                       result.time, rest_window, r[1] * 1000, r[2] * 1000, r[3] * 1000, r[4] * 1000, r[5] * 1000))
@@ -81,4 +83,4 @@ for _, z in ipairs(lbox.zones(scene, info)) do
   print(string.format("zone %s: height %.1f mm, particles upper %d lower %d", z.name, z.height * 1000, z.upper, z.lower))
 end
 print("run written to " .. tostring(result.output) .. " (open the .xmf beside it in ParaView)")
-return { heights = h, result = result, flow_time = watch.rest_since }
+return { heights = h, result = result, flow_time = result.steady_since }

@@ -138,52 +138,6 @@ function M.flow_state(scene)
   return { yielded = yielded, max_speed = vmax }
 end
 
--- "The flow has stopped" (the paper does not say how it decided; docs/lbox.md): every `sample`
--- seconds after `after` the front and the heights at I-IV are recorded; the flow is at rest when,
--- over the last `window` seconds, the least-squares rate of each of them is below `speed` (m/s).
--- A rate, not the spread: at a thin front one particle hopping in and out of a probe moves a
--- height by up to l0 at once. Returns a table with on_step (for scene:run; returns false at
--- rest), rest_since (the time the window began: the flow time) and rates (the last full window's
--- rates, m/s: I, II, III, IV, front) and last_rate (their largest magnitude).
-function M.rest_watch(scene, info, o)
-  local speed, window = o.speed or 1e-3, o.window or 2
-  local sample, after = o.sample or 0.1, o.after or 0
-  local w = { history = {}, last_rate = 0 / 0, rates = {} }
-  local next_t = after
-  local function values()
-    local v = M.heights(scene, info)
-    v[5] = scene:flow_front{ axis = "x", sign = 1 }
-    for k = 1, 5 do if v[k] ~= v[k] then v[k] = 0 end end  -- no concrete there: height 0
-    return v
-  end
-  function w.on_step(step)
-    if step.time + 1e-12 < next_t then return true end
-    next_t = next_t + sample
-    local h = w.history
-    h[#h + 1] = { t = step.time, v = values() }
-    while #h > 1 and h[2].t <= step.time - window + 1e-9 do table.remove(h, 1) end
-    if h[1].t > step.time - window + 1e-9 then return true end  -- window not yet full
-    local n, tm = #h, 0
-    for _, e in ipairs(h) do tm = tm + e.t / n end
-    local stt = 0
-    for _, e in ipairs(h) do stt = stt + (e.t - tm) ^ 2 end
-    local worst = 0
-    for k = 1, 5 do
-      local vm, stv = 0, 0
-      for _, e in ipairs(h) do vm = vm + e.v[k] / n end
-      for _, e in ipairs(h) do stv = stv + (e.t - tm) * (e.v[k] - vm) end
-      w.rates[k] = stv / stt
-      worst = math.max(worst, math.abs(w.rates[k]))
-    end
-    w.last_rate = worst
-    if worst < speed then
-      w.rest_since = h[1].t
-      return false
-    end
-    return true
-  end
-  return w
-end
 
 -- Eq. 19: R_e = sqrt(sum_i (H_s^i - H_t^i)^2 / 4) over I-IV, in the unit of the heights given.
 function M.height_deviation(simulated, reference)

@@ -1,47 +1,46 @@
--- The L-box rest rule (lbox.rest_watch, docs/lbox.md): the flow is at rest when, over the last
--- window, the least-squares rates of the heights at I-IV and of the front are all below the speed.
--- A stand-in scene gives heights and a front as functions of time.
-local lbox = require "lib.lbox"
+-- The L-box rest rule as the engine's stop = "steady" (docs/lbox.md, docs/scripting.md): the run
+-- stops once, over the last window, the least-squares rates of the watched probe columns (the
+-- heights at I-IV and the front) are all below steady_rate. Probe columns that are functions of
+-- time stand in for the L-box; the scene is a resting block without gravity, stepped at dt = 10 ms.
+local scc = require "scc"
 
-local function fake(front_of_t, h1_of_t)
-  local s = { t = 0 }
-  function s:surface_height(o)
-    if math.abs(o.x - 0.125) < 1e-9 then return h1_of_t(self.t) end
-    return 0 / 0  -- no concrete at II-IV
-  end
-  function s:flow_front() return front_of_t(self.t) end
+local function scene()
+  local s = scc.scene{ dim = 2, spacing = 0.01, gravity = { 0, 0 }, dt_max = 0.01, threads = 1 }
+  s:material{ name = "w", density = 1000, model = "newtonian", viscosity = 1 }
+  local pts = {}
+  for i = 0, 3 do for j = 0, 3 do pts[#pts + 1] = i * 0.01; pts[#pts + 1] = j * 0.01 end end
+  s:add_particles("w", pts)
   return s
 end
-local info = { options = { dim = 3, spacing = 0.025, positions = { 0.125, 0.375, 0.625, 0.875 } } }
 
--- runs the watch on a scene stepped by dt; returns the watch and the time it said stop (or nil)
-local function run(scene, o, t_end)
-  local w = lbox.rest_watch(scene, info, o)
-  local dt = 0.01
-  for k = 1, math.floor(t_end / dt + 0.5) do
-    scene.t = k * dt
-    if not w.on_step({ time = scene.t }) then return w, scene.t end
-  end
-  return w, nil
+-- runs to t_end (or steady) with probes front(t) and h1(t) (NaN at II: no concrete there)
+local function run(front_of_t, h1_of_t, o, t_end)
+  local s = scene()
+  local r = s:run{ t_end = t_end, progress = false, stop = "steady", steady_rate = o.speed,
+    steady_window = o.window, steady_after = o.after or 0, steady_columns = "h_I,h_II,front",
+    probes = { every = 0.1, columns = {
+      { "h_I", function(sc) return h1_of_t(sc:time()) end },
+      { "h_II", function() return 0 / 0 end },
+      { "front", function(sc) return front_of_t(sc:time()) end } } } }
+  s:close()
+  return r
 end
 
 -- a front that advances at 5 mm/s never rests at 1 mm/s
 do
-  local w, stop = run(fake(function(t) return 0.5 + 0.005 * t end, function() return 0.3 end),
-                      { speed = 1e-3, window = 2 }, 20)
-  assert(stop == nil, "a 5 mm/s front must not count as rest")
-  assert(math.abs(w.rates[5] - 0.005) < 1e-9, "front rate " .. tostring(w.rates[5]))
-  assert(math.abs(w.last_rate - 0.005) < 1e-9)
+  local r = run(function(t) return 0.5 + 0.005 * t end, function() return 0.3 end, { speed = 1e-3, window = 2 }, 20)
+  assert(r.stop_reason == "time", "a 5 mm/s front must not count as rest: " .. r.stop_reason)
+  assert(math.abs(r.steady_rates[3] - 0.005) < 1e-9, "front rate " .. tostring(r.steady_rates[3]))
+  assert(r.steady_rates[2] == 0, "NaN counts as 0")
 end
 
 -- a front (10 mm/s) that stops at t = 5 s: rest comes with the first window whose least-squares
 -- rate is below 1 mm/s, which may still hold the last few tenths of a second of motion
 do
-  local w, stop = run(fake(function(t) return 0.5 + 0.01 * math.min(t, 5) end, function() return 0.3 end),
-                      { speed = 1e-3, window = 2 }, 20)
-  assert(stop and stop > 6 and stop < 7.5, "stop at " .. tostring(stop))
-  assert(w.rest_since > 4.5 and w.rest_since < 5.5, "rest since " .. tostring(w.rest_since))
-  assert(w.last_rate < 1e-3)
+  local r = run(function(t) return 0.5 + 0.01 * math.min(t, 5) end, function() return 0.3 end,
+                { speed = 1e-3, window = 2 }, 20)
+  assert(r.stop_reason == "steady" and r.time > 6 and r.time < 7.5, "stop at " .. r.time)
+  assert(r.steady_since > 4.5 and r.steady_since < 5.5, "rest since " .. tostring(r.steady_since))
 end
 
 -- a hop of 2.5 mm in a height (a particle passing the probe) at t = 3.05 s, watched from 2.5 s: the
@@ -50,16 +49,15 @@ end
 -- window that starts at 2.74 s and ends at 4.74 s. The spread of the values (2.5 mm) alone would
 -- never fall below 2 mm while the hop is in the window.
 do
-  local w, stop = run(fake(function() return 0.8 end, function(t) return t < 3.05 and 0.300 or 0.3025 end),
-                      { speed = 1e-3, window = 2, after = 2.5 }, 20)
-  assert(stop and stop > 4.6 and stop < 4.9, "stop at " .. tostring(stop))
-  assert(w.rest_since > 2.6 and w.rest_since < 2.9, "rest since " .. tostring(w.rest_since))
+  local r = run(function() return 0.8 end, function(t) return t < 3.05 and 0.300 or 0.3025 end,
+                { speed = 1e-3, window = 2, after = 2.5 }, 20)
+  assert(r.stop_reason == "steady" and r.time > 4.6 and r.time < 4.9, "stop at " .. r.time)
+  assert(r.steady_since > 2.6 and r.steady_since < 2.9, "rest since " .. tostring(r.steady_since))
 end
 
 -- nothing before `after`
 do
-  local w = lbox.rest_watch(fake(function() return 0.8 end, function() return 0.3 end), info,
-                            { speed = 1e-3, window = 2, after = 10 })
-  for k = 1, 500 do assert(w.on_step({ time = k * 0.01 }), "no decision before `after`") end
+  local r = run(function() return 0.8 end, function() return 0.3 end, { speed = 1e-3, window = 2, after = 10 }, 11.5)
+  assert(r.stop_reason == "time", "no decision before `after` + window: " .. r.stop_reason)
 end
 print("ok")

@@ -100,7 +100,7 @@ std::vector<std::vector<double>> get_rows(hid_t g, const std::string& name, cons
 #define SCC_RUN_REPORT_NUMBERS(X)                                                                          \
   X(steps) X(time) X(wall_time) X(frames) X(viscosity_iterations) X(pressure_iterations) X(rejected)      \
   X(neighbour_builds) X(removed) X(t_neighbours) X(t_rheology) X(t_viscosity) X(t_pressure) X(t_other)   \
-  X(checkpoints)
+  X(checkpoints) X(steady_since)
 
 void put_report(hid_t g, const RunReport& r, const std::string& path) {
 #define SCC_PUT(f) io::h5::write_attribute(g, #f, static_cast<double>(r.f), path);

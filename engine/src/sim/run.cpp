@@ -2,6 +2,7 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -53,6 +54,40 @@ void write_frame(io::RunWriter& w, const Scene& scene, bool rheology) {
   w.write_frame(f);
 }
 
+// stop = "steady": the least-squares rate of each watched probe column over the rows of the last
+// `window` seconds (from the last row at or before t - window, rows before `after` left out; NaN
+// counts as 0, as a height where no concrete is). True when the window is full and every |rate|
+// < `rate`; `since` is then the time of the window's first row.
+bool steady(const std::vector<std::vector<double>>& rows, const std::vector<int>& cols, const RunDef& d,
+            double& since, std::vector<double>& rates) {
+  if (rows.empty()) return false;
+  const double t = rows.back()[0];
+  const double start = t - d.steady_window + 1e-9;
+  std::size_t first = rows.size();
+  for (std::size_t k = rows.size(); k-- > 0;) {
+    if (rows[k][0] < d.steady_after - 1e-12) break;
+    if (rows[k][0] <= start) { first = k; break; }
+  }
+  if (first == rows.size()) return false;  // the window is not full yet
+  const double n = double(rows.size() - first);
+  double tm = 0;
+  for (std::size_t k = first; k < rows.size(); ++k) tm += rows[k][0] / n;
+  double stt = 0;
+  for (std::size_t k = first; k < rows.size(); ++k) stt += (rows[k][0] - tm) * (rows[k][0] - tm);
+  rates.assign(cols.size(), 0.0);
+  double worst = 0;
+  for (std::size_t c = 0; c < cols.size(); ++c) {
+    auto value = [&](std::size_t k) { const double v = rows[k][cols[c]]; return std::isnan(v) ? 0.0 : v; };
+    double vm = 0, stv = 0;
+    for (std::size_t k = first; k < rows.size(); ++k) vm += value(k) / n;
+    for (std::size_t k = first; k < rows.size(); ++k) stv += (rows[k][0] - tm) * (value(k) - vm);
+    rates[c] = stv / stt;
+    worst = std::max(worst, std::abs(rates[c]));
+  }
+  since = rows[first][0];
+  return worst < d.steady_rate;
+}
+
 }  // namespace
 
 SCC_PARAM_REGISTRY_DEFINE(RunDef, SCC_RUN_PARAMETERS)
@@ -64,6 +99,31 @@ SCC_PARAM_REGISTRY_DEFINE(RunDef, SCC_RUN_PARAMETERS)
 RunReport Scene::run(const RunDef& d, const StepCallback& on_step, const ProbeSpec* probes) {
   check_parameters(d);  // SCC_RUN_PARAMETERS
   if (probes && !(probes->every > 0)) throw ConfigError(expected("probes.every", "> 0", probes ? probes->every : 0));
+  // stop = "steady" watches probe columns (indices into a probe row, t being 0).
+  std::vector<int> steady_cols;
+  if (d.stop == "steady") {
+    if (!probes) throw ConfigError("run: stop = \"steady\" watches the probes: give a probe series");
+    std::vector<std::string> names;
+    for (std::size_t a = 0; a < d.steady_columns.size();) {
+      std::size_t b = d.steady_columns.find(',', a);
+      if (b == std::string::npos) b = d.steady_columns.size();
+      std::string name = d.steady_columns.substr(a, b - a);
+      name.erase(0, name.find_first_not_of(' '));
+      name.erase(name.find_last_not_of(' ') + 1);
+      if (!name.empty()) names.push_back(name);
+      a = b + 1;
+    }
+    if (names.empty()) names = probes->columns;
+    for (const auto& name : names) {
+      const auto it = std::find(probes->columns.begin(), probes->columns.end(), name);
+      if (it == probes->columns.end()) {
+        std::string all;
+        for (const auto& c : probes->columns) all += (all.empty() ? "" : ", ") + c;
+        throw ConfigError("run.steady_columns: expected probe columns (" + all + "), got \"" + name + "\"");
+      }
+      steady_cols.push_back(static_cast<int>(it - probes->columns.begin()) + 1);
+    }
+  }
   initialize();
   Impl& s = *impl_;
   const int call = s.run_calls++;
@@ -164,9 +224,11 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step, const ProbeSp
       rep.t_viscosity += st.t_viscosity;
       rep.t_pressure += st.t_pressure;
       rep.t_other += st.t_other;
+      bool is_steady = false;
       if (probes && s.clock.time >= R.next_probe - 1e-9 * probes->every) {
         sample();
         while (R.next_probe <= s.clock.time + 1e-9 * probes->every) R.next_probe += probes->every;
+        if (!steady_cols.empty()) is_steady = steady(R.probe_rows, steady_cols, d, rep.steady_since, rep.steady_rates);
       }
       const bool go_on = on_step ? on_step(st) : true;
       if (writer && s.clock.time >= R.next_frame - 1e-12) {
@@ -197,6 +259,7 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step, const ProbeSp
         next_progress = now + progress_every;
       }
       if (!go_on) { rep.stop_reason = "callback"; break; }
+      if (is_steady) { rep.stop_reason = "steady"; break; }
       if (d.stop == "rest" && s.clock.time >= d.rest_min_time) {
         const double ke_per_mass = st.kinetic_energy / (double(s.fluid_count) * std::pow(s.def.spacing, s.def.dim) *
                                                         s.wall_density);

@@ -340,3 +340,35 @@ TEST_CASE("a run killed at random moments leaves readable output") {
   CHECK(killed_with_frames >= 10);  // most kills came in the middle of the run
   fs::remove_all(dir);
 }
+
+TEST_CASE("stop = steady ends a run once the watched probes stop changing") {
+  auto s = dam_scene(1);
+  RunDef d;
+  d.t_end = 10;
+  d.progress = false;
+  d.stop = "steady";
+  d.steady_window = 0.02;
+  d.steady_rate = 0.5;  // per s
+  d.steady_columns = "settling";
+  ProbeSpec pr;
+  pr.every = 0.002;
+  pr.columns = {"settling", "ramp"};
+  // settling = exp(-t / 0.01): its rate -100 e^{-t/0.01} is below 0.5 in size once t > 0.053 s
+  pr.sample = [&s] { return std::vector<double>{std::exp(-s->time() / 0.01), s->time()}; };
+  const RunReport r = s->run(d, {}, &pr);
+  CHECK(r.stop_reason == "steady");
+  CHECK(r.time > 0.053);
+  CHECK(r.time < 0.09);
+  CHECK(r.steady_since == doctest::Approx(r.time - 0.02).epsilon(0.1));
+  REQUIRE(r.steady_rates.size() == 1);
+  CHECK(std::abs(r.steady_rates[0]) < 0.5);
+  // The ramp (rate 1 per s) never gets steady: watching it too runs to t_end or the step cap.
+  auto t = dam_scene(1);
+  d.steady_columns = "settling, ramp";
+  d.max_steps = 60;
+  pr.sample = [&t] { return std::vector<double>{std::exp(-t->time() / 0.01), t->time()}; };
+  CHECK(t->run(d, {}, &pr).stop_reason == "steps");
+  d.steady_columns = "nothing";
+  CHECK_THROWS_WITH_AS(t->run(d, {}, &pr), doctest::Contains("expected probe columns (settling, ramp)"), ConfigError);
+  CHECK_THROWS_WITH_AS(t->run(d), doctest::Contains("give a probe series"), ConfigError);
+}

@@ -3,6 +3,7 @@
 // Definition structs carry SI units, defaults and ranges; they are checked once when the object
 // is made (ConfigError names the field, the value and the range).
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -147,10 +148,17 @@ struct StepReport {
 // The run parameters (keys of scene:run{...}), declared like SCC_SCENE_PARAMETERS.
 #define SCC_RUN_PARAMETERS(X)                                                                                     \
   X(double, t_end, 1.0, "s", positive(), "end time")                                                               \
-  X(std::string, stop, "time", "-", one_of("time|rest"),                                                           \
-    "\"rest\": stop once the kinetic energy per unit mass < rest_energy (not before rest_min_time)")               \
+  X(std::string, stop, "time", "-", one_of("time|rest|steady"),                                                    \
+    "\"rest\": stop once the kinetic energy per unit mass < rest_energy (not before rest_min_time); \"steady\": "  \
+    "once the probes' rates over steady_window are below steady_rate")                                            \
   X(double, rest_energy, 1e-6, "J/kg", positive(), "rest threshold of the mean 0.5 |u|^2")                      \
   X(double, rest_min_time, 0.0, "s", at_least(0), "no rest stop before this time")                                \
+  X(double, steady_window, 2.0, "s", positive(), "stop = \"steady\": the window of probe rows the rates are fitted over") \
+  X(double, steady_rate, 1e-3, "1/s", positive(),                                                                  \
+    "stop = \"steady\": largest |least-squares rate| of every steady column (in its unit per s) that counts as steady") \
+  X(double, steady_after, 0.0, "s", at_least(0), "stop = \"steady\": rows before this time are not used")          \
+  X(std::string, steady_columns, "", "-", any(),                                                                   \
+    "stop = \"steady\": probe columns watched, comma-separated (empty: every probe column); NaN counts as 0")     \
   X(long, max_steps, -1, "-", any(), "stop after this many steps (< 0: no limit; sccflow --max-steps N caps it)")  \
   X(std::string, output, "", "-", any(), "HDF5 file (an XDMF file beside it); empty = none; parent directories are created") \
   X(std::string, case_name, "case", "-", any(), "name in the metadata (under sccflow: the script's file name)")  \
@@ -193,6 +201,8 @@ struct RunReport {
   std::string probes_csv;                     // CSV written, if any
   long checkpoints = 0;                       // checkpoints written
   bool restarted = false;                     // continued from a checkpoint (or skipped: finished there)
+  double steady_since = std::numeric_limits<double>::quiet_NaN();  // stop = "steady": start of the steady window, s
+  std::vector<double> steady_rates;           // stop = "steady": the last fitted rates, per watched column
 };
 
 // Called after every step; return false to stop the run.
