@@ -460,6 +460,7 @@ void push_geometry(lua_State* L) {
   register_type(L, kFormwork, kFormworkMeta, kFormworkMethods);
   register_type(L, kBars, kBarsMeta, kBarsMethods);
   luaL_newlib(L, kFunctions);
+  add_aggregate_functions(L);
 }
 
 bool is_solid(lua_State* L, int idx) { return is_type(L, idx, kSolid); }

@@ -18,4 +18,7 @@ std::vector<geometry::Bar> check_bars(lua_State* L, int idx, const char* fname);
 bool is_solid(lua_State* L, int idx);
 bool is_formwork(lua_State* L, int idx);
 
+// Sets scc.geometry.aggregate_metrics into the table at the top of the stack (wrap_aggregate.cpp).
+void add_aggregate_functions(lua_State* L);
+
 }  // namespace scc::lua
