@@ -38,6 +38,14 @@ M.table6 = {
   [1] = { LO = 410, TR = 602, LA = 308, CO = 288, PR = 438, IR = 96 },
   [2] = { LO = 903, TR = 0, LA = 615, CO = 0, PR = 657, IR = 0 },
 }
+-- Table 8: measured CA volume fraction (%) of concrete No. 1 after the L-flow, mean of 3 tests,
+-- zones A-D: total, upper and lower layer.
+M.table8 = {
+  total = { 33.9, 35.5, 34.1, 32.3 },
+  upper = { 32.3, 32.2, 31.6, 31.3 },
+  lower = { 35.3, 39.0, 36.7, 33.3 },
+}
+M.table9 = { [1] = { si_dpmp = 1.5, dpmp = 1.9 }, [2] = { si_dpmp = 1.1, dpmp = 1.3 } }  -- R_e, Eq. 20
 M.concrete_volume = 0.024  -- m^3 (24 L, section 3.3)
 M.mortar_density = 2150    -- kg/m^3 (Table 2)
 

@@ -39,7 +39,7 @@ local function merged(opts)
   for k, v in pairs(M.defaults) do o[k] = v end
   for k, v in pairs(opts or {}) do
     if M.defaults[k] == nil and k ~= "wall_slip" and k ~= "bar_slip" and k ~= "restraint"
-       and k ~= "scene" then
+       and k ~= "scene" and k ~= "fill" then
       error("lbox: unknown option '" .. tostring(k) .. "'", 3)
     end
     o[k] = v
@@ -48,7 +48,10 @@ local function merged(opts)
 end
 
 -- Builds the scene: walls, gate, rebars, and `material` filling the vertical room.
--- Returns scene and a table with the geometry and the probes.
+-- Returns scene and a table with the geometry and the probes. With opts.fill = function(scene,
+-- region, lattice_opts) -> count, that function fills the vertical room instead (two-phase
+-- concrete, lib.concrete: it defines its own materials; `material` is then nil) with
+-- lattice_opts = {formwork =, exclude =, bars =} for scene:lattice_points.
 function M.build(material, opts)
   local o = merged(opts)
   local l0 = o.spacing
@@ -83,8 +86,14 @@ function M.build(material, opts)
     end
     scene:rebars(bars, { name = "rebars", slip = o.bar_slip or "no_slip", restraint = r })
   end
-  local mat = scene:material(material)
-  local n = scene:fill(box.vertical_room, mat, { formwork = box.formwork, exclude = { box.gate }, bars = bars })
+  local mat, n
+  local lattice = { formwork = box.formwork, exclude = { box.gate }, bars = bars }
+  if o.fill then
+    n = o.fill(scene, box.vertical_room, lattice)
+  else
+    mat = scene:material(material)
+    n = scene:fill(box.vertical_room, mat, lattice)
+  end
   local info = { box = box, bars = bars, options = o, fluid = n, material = mat }
   return scene, info
 end

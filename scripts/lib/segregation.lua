@@ -117,13 +117,13 @@ function M.deviation(simulated, measured)
   return math.sqrt(s / #simulated)
 end
 
--- The L-box zones A-D of scripts/lib/lbox.lua as boxes (x ranges of info.options.zones, the whole
--- width and height).
+-- The L-box zones A-D of scripts/lib/lbox.lua as boxes: the x ranges of info.options.zones, the
+-- whole width, from the floor (z = 0; y = 0 in 2D) up.
 function M.lbox_zones(info)
   local o, out = info.options, {}
   for k, z in ipairs(o.zones) do
-    if o.dim == 3 then out[k] = { name = string.char(64 + k), min = { z[1], -1, -1 }, max = { z[2], 1, 2 } }
-    else out[k] = { name = string.char(64 + k), min = { z[1], -1 }, max = { z[2], 2 } } end
+    if o.dim == 3 then out[k] = { name = string.char(64 + k), min = { z[1], -1, 0 }, max = { z[2], 1, 2 } }
+    else out[k] = { name = string.char(64 + k), min = { z[1], 0 }, max = { z[2], 2 } } end
   end
   return out
 end
