@@ -56,6 +56,16 @@ local scene, info = lbox.build(nil, {
 print(string.format("placed: %d CA of %d EPs and %d mortar particles in %d lattice points (CA fraction %.3f); %s",
                     #placed.bodies, placed.ca_eps, placed.mortar, placed.points, placed.fraction, tostring(scene)))
 
+do
+  local m = placed.measures
+  print(string.format("placed CA: SI %s, FM %.3f, fractions 5-10 / 10-20 / over 20 mm %.1f / %.1f / %.1f %%",
+                      m.shape_index == m.shape_index and string.format("%.3f", m.shape_index) or "-", m.fineness_modulus,
+                      100 * m.fractions[1], 100 * m.fractions[2], 100 * m.fractions[3]))
+  local csv = scc.output_dir("lbox_sidpmp_bodies.csv")
+  concrete.write_bodies(placed, csv)
+  print("shape and size of each body (the frames' \"body\" field): " .. csv)
+end
+
 local watch = lbox.rest_watch(scene, info, { speed = rest_speed, window = rest_window, after = info.options.gate_time })
 local result = scene:run{ t_end = t_end, on_step = watch.on_step, output = out, every = 0.25, case_name = "lbox_sidpmp" }
 if watch.rest_since then

@@ -198,8 +198,28 @@ function M.place(scene, region, def)
   if #rest > 0 then
     mortar = vel and scene:add_particles(def.mortar, rest, vel) or scene:add_particles(def.mortar, rest)
   end
+  -- what the placed CA amount to (CA dropped or drawn by chance shift them from the fit): the
+  -- candidates with the placed counts (DPMP: nominal sizes, SI not measured)
+  local gradation = require "lib.gradation"
+  local cands, counts, index = {}, {}, {}
+  for _, pl in ipairs(placed) do
+    local c = pl.ca.cand
+    if not index[c] then cands[#cands + 1] = c; counts[#cands] = 0; index[c] = #cands end
+    counts[index[c]] = counts[index[c]] + 1
+  end
   return { points = N, target = target, ca_eps = placed_eps, mortar = mortar, fraction = placed_eps / N,
-           bodies = bodies, skipped = skipped, seed = seed, method = g.method }
+           bodies = bodies, skipped = skipped, seed = seed, method = g.method,
+           measures = #cands > 0 and gradation.measure(cands, counts) or nil }
+end
+
+-- Writes body number, shape, nominal size (mm) and EP count of every CA as CSV: the frames carry
+-- the body number of each particle (field "body"), this table what each body is.
+function M.write_bodies(info, path)
+  local f, err = io.open(path, "w")
+  if not f then error("concrete.write_bodies: cannot write " .. tostring(path) .. ": " .. tostring(err), 2) end
+  f:write("body,shape,size_mm,eps\n")
+  for _, b in ipairs(info.bodies) do f:write(string.format("%d,%s,%.6g,%d\n", b.body, b.shape, b.size * 1000, b.eps)) end
+  f:close()
 end
 
 -- CA counts per shape and per size class of a placement (the bodies list).

@@ -299,6 +299,12 @@ function M.fit(def)
   }
 end
 
+-- The measures (eps, ca, volume, shape_index, fineness_modulus, fractions) of any set of
+-- candidates with counts: counts[k] of cands[k].
+function M.measure(cands, counts)
+  return measures(sums(cands, counts))
+end
+
 -- Counts per shape name (Table 6 form).
 function M.counts_by_shape(fit)
   local out = {}
