@@ -12,7 +12,7 @@
 --   - the counts minimise J = w_v (dN/N)^2 + w_si dSI^2 + w_fm dFM^2 + w_f sum_j df_j^2 + mu sum_k s_k^2
 --     (s_k the volume share of candidate k: the small mu term picks, among count sets that meet
 --     the targets equally, the one that spreads the volume over the candidates), first continuous
---     (projected coordinate descent on the linearised residuals), then in integers (local moves
+--     (non-negative least squares on the linearised residuals, Lawson-Hanson), then in integers (local moves
 --     on the exact J). A target that the candidates cannot reach shows as a residual, not hidden.
 local M = {}
 
@@ -126,6 +126,105 @@ local function measures(s)
            fineness_modulus = s.fmv / v, fractions = { s.cls[1] / v, s.cls[2] / v, s.cls[3] / v } }
 end
 
+-- Solves A^T A y = A^T b for the columns in `set` (Gaussian elimination, partial pivoting).
+local function lsq(A, b, cols)
+  local n = #cols
+  local G, r = {}, {}
+  for a = 1, n do
+    G[a], r[a] = {}, 0
+    for i = 1, #A do r[a] = r[a] + A[i][cols[a]] * b[i] end
+    for c = 1, n do
+      local v = 0
+      for i = 1, #A do v = v + A[i][cols[a]] * A[i][cols[c]] end
+      G[a][c] = v
+    end
+  end
+  for c = 1, n do
+    local piv = c
+    for a = c + 1, n do if math.abs(G[a][c]) > math.abs(G[piv][c]) then piv = a end end
+    G[c], G[piv], r[c], r[piv] = G[piv], G[c], r[piv], r[c]
+    local d = G[c][c]
+    if d == 0 then d = 1e-300 end
+    for a = c + 1, n do
+      local f = G[a][c] / d
+      if f ~= 0 then
+        for q = c, n do G[a][q] = G[a][q] - f * G[c][q] end
+        r[a] = r[a] - f * r[c]
+      end
+    end
+  end
+  local y = {}
+  for a = n, 1, -1 do
+    local v = r[a]
+    for q = a + 1, n do v = v - G[a][q] * y[q] end
+    y[a] = v / (G[a][a] ~= 0 and G[a][a] or 1e-300)
+  end
+  return y
+end
+
+-- Non-negative least squares min |A x - b|, x >= 0 (Lawson and Hanson 1974, the active-set
+-- method), with the columns scaled to unit norm first. A: array of rows of n numbers.
+function M.nnls(A, b, n)
+  local scale = {}
+  for k = 1, n do
+    local v = 0
+    for i = 1, #A do v = v + A[i][k] ^ 2 end
+    scale[k] = v > 0 and math.sqrt(v) or 1
+  end
+  local S = {}
+  for i = 1, #A do
+    S[i] = {}
+    for k = 1, n do S[i][k] = A[i][k] / scale[k] end
+  end
+  local x, P = {}, {}
+  for k = 1, n do x[k] = 0 end
+  local function gradient()
+    local res, w = {}, {}
+    for i = 1, #S do
+      local v = b[i]
+      for k = 1, n do v = v - S[i][k] * x[k] end
+      res[i] = v
+    end
+    for k = 1, n do
+      local v = 0
+      for i = 1, #S do v = v + S[i][k] * res[i] end
+      w[k] = v
+    end
+    return w
+  end
+  local tol = 1e-13
+  for _ = 1, 3 * n + 10 do
+    local w = gradient()
+    local t, best = nil, tol
+    for k = 1, n do if not P[k] and w[k] > best then t, best = k, w[k] end end
+    if not t then break end
+    P[t] = true
+    for _ = 1, 3 * n + 10 do
+      local cols = {}
+      for k = 1, n do if P[k] then cols[#cols + 1] = k end end
+      local y = lsq(S, b, cols)
+      local z, ok = {}, true
+      for k = 1, n do z[k] = 0 end
+      for a, k in ipairs(cols) do
+        z[k] = y[a]
+        if y[a] <= 0 then ok = false end
+      end
+      if ok then x = z break end
+      local alpha = math.huge
+      for _, k in ipairs(cols) do
+        if z[k] <= 0 then alpha = math.min(alpha, x[k] / (x[k] - z[k])) end
+      end
+      for k = 1, n do x[k] = x[k] + alpha * (z[k] - x[k]) end
+      for _, k in ipairs(cols) do
+        if x[k] <= 1e-15 then P[k] = nil; x[k] = 0 end
+      end
+    end
+  end
+  local out = {}
+  for k = 1, n do out[k] = x[k] / scale[k] end
+  return out
+end
+
 -- fit{aggregate =, l0 =, concrete_volume = (m^3) | ep_total =, method = "si_dpmp" | "dpmp",
 --     library =, shapes = {names} (default aggregate.shapes or all), max_size = 0.04 (m),
 --     dpmp_sizes = {m, ...}, weights = {volume =, shape_index =, fineness_modulus =, fractions =, spread =}}
@@ -194,33 +293,14 @@ function M.fit(def)
     if w.shape_index > 0 then row(w.shape_index, function(c) return (6 * c.volume / c.d - si_t * c.surface) / S_ref end, 0) end
     row(w.fineness_modulus, function(c) return c.volume * (c.fm - fm_t) / V_t end, 0)
     for j = 1, 3 do row(w.fractions, function(c) return (c.class == j and c.volume or 0) / V_t end, f_t[j]) end
-    local ridge = {}
-    for k = 1, K do ridge[k] = w.spread * (cands[k].volume / V_t) ^ 2 end
-    local x, Ax = {}, {}
-    for k = 1, K do x[k] = 0 end
-    for i = 1, #rows do Ax[i] = 0 end
-    local diag = {}
+    -- the spread term as K more rows: sqrt(w_spread) s_k
     for k = 1, K do
-      local d = ridge[k]
-      for i = 1, #rows do d = d + rows[i][k] ^ 2 end
-      diag[k] = d
+      local r = {}
+      for q = 1, K do r[q] = 0 end
+      r[k] = math.sqrt(w.spread) * cands[k].volume / V_t
+      rows[#rows + 1], rhs[#rhs + 1] = r, 0
     end
-    for sweep = 1, 20000 do
-      local change = 0
-      for k = 1, K do
-        local g = ridge[k] * x[k]
-        for i = 1, #rows do g = g + rows[i][k] * (Ax[i] - rhs[i]) end
-        local nx = math.max(0, x[k] - g / diag[k])
-        local dx = nx - x[k]
-        if dx ~= 0 then
-          for i = 1, #rows do Ax[i] = Ax[i] + rows[i][k] * dx end
-          x[k] = nx
-          change = math.max(change, math.abs(dx) * cands[k].eps / eps_t)
-        end
-      end
-      if change < 1e-12 then break end
-    end
-    return x
+    return M.nnls(rows, rhs, K)
   end
   local x = solve(V_t * 4 / l0)
   do

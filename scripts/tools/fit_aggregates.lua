@@ -1,6 +1,7 @@
 -- Prints the shape library's metrics and the fit of numerical CA counts (reference paper section
 -- 2.2 a-f) for both concretes of the paper, SI/DPMP and DPMP, beside the paper's Tables 5 and 6.
 --   sccflow scripts/tools/fit_aggregates.lua --quiet [--set spacing=0.005] [--set shapes_only=1]
+--     [--set weight_fractions=1] [--set weight_fm=1] [--set weight_si=1]
 -- (or: LUA_CPATH="build/?.so;;" LUA_PATH="scripts/?.lua;;" lua5.4 scripts/tools/fit_aggregates.lua)
 local scc = require "scc"
 local shapes = require "aggregates.shapes"
@@ -10,6 +11,9 @@ local gradation = require "lib.gradation"
 local l0 = scc.param("spacing", 0.010)           -- m, EP size (the paper: 10 mm)
 local max_size = scc.param("max_size", 0.040)    -- m, largest nominal breadth tried
 local shapes_only = scc.param("shapes_only", 0) == 1
+-- weights of the fit's objective (lib/gradation.lua; defaults 1, 1, 1; the EP total 100)
+local weights = { fractions = scc.param("weight_fractions", 1), fineness_modulus = scc.param("weight_fm", 1),
+                  shape_index = scc.param("weight_si", 1) }
 
 local function out(fmt, ...) print(string.format(fmt, ...)) end
 
@@ -32,7 +36,7 @@ local cells = math.floor(paper.concrete_volume / l0 ^ 3 + 0.5)
 for series, agg in ipairs({ paper.crushed_stone, paper.lca }) do
   for _, method in ipairs({ "si_dpmp", "dpmp" }) do
     local fit = gradation.fit{ aggregate = agg, l0 = l0, concrete_volume = paper.concrete_volume, method = method,
-                               max_size = max_size }
+                               max_size = max_size, weights = weights }
     print("")
     out("== Concrete No. %d, %s: %s; %s, l0 = %g mm, %g L = %d cells", series, agg.name, method == "si_dpmp" and "SI/DPMP" or "DPMP",
         method == "si_dpmp" and ("shapes " .. table.concat(agg.shapes, " ")) or "spherical envelopes",

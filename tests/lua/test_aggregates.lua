@@ -130,6 +130,17 @@ local r1, r2 = rng.new(9), rng.new(9)
 local c1, c2 = dpmp.offsets(0.025, 0.01, r1), dpmp.offsets(0.025, 0.01, r2)
 for e = 1, #c1 do assert(c1[e][1] == c2[e][1] and c1[e][2] == c2[e][2] and c1[e][3] == c2[e][3], "dpmp seeded") end
 
+-- ---- NNLS (Lawson-Hanson) ------------------------------------------------------------------------
+-- min (x1 - 1)^2 + (x2 + 1)^2 + (x1 + x2)^2, x >= 0: x2 = 0 (its gradient 2 + 2 x1 > 0 there), then
+-- (x1 - 1)^2 + x1^2 is least at x1 = 1/2
+local x = gradation.nnls({ { 1, 0 }, { 0, 1 }, { 1, 1 } }, { 1, -1, 0 }, 2)
+near(x[1], 0.5, 1e-12, "nnls x1")
+assert(x[2] == 0, "nnls x2 on its bound, got " .. x[2])
+-- unconstrained optimum inside: A = I, b = (2, 3)
+local y = gradation.nnls({ { 1, 0 }, { 0, 1 } }, { 2, 3 }, 2)
+near(y[1], 2, 1e-12, "nnls y1")
+near(y[2], 3, 1e-12, "nnls y2")
+
 -- ---- the fit on a case with one exact answer ----------------------------------------------------
 -- Only CO: one EP (breadth 10 mm, 5-10 class, FM 6) and the 2 x 2 x 2 block (8 EPs, 20 mm,
 -- 10-20, FM 7), both SI 1. 800 EPs, half the volume in each class: 400 single EPs and 50 blocks;
