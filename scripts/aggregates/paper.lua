@@ -10,7 +10,7 @@
 local M = {}
 
 M.crushed_stone = {
-  name = "crushed stone (concrete No. 1)",
+  name = "crushed stone",
   density = 2720,            -- kg/m^3, surface-dry (Table 1), the CA particles' density (Table 5)
   fineness_modulus = 6.68,   -- Table 1
   shape_index = 0.52,        -- Table 1 (permeability test)
@@ -20,7 +20,7 @@ M.crushed_stone = {
 }
 
 M.lca = {
-  name = "lightweight CA, expanded clay (concrete No. 2)",
+  name = "lightweight CA (expanded clay)",
   density = 1680,
   fineness_modulus = 6.44,
   shape_index = 0.88,

@@ -353,10 +353,8 @@ function M.fit(def)
         for j = 1, K do
           if j ~= k and counts[j] >= step then
             local t = copy(s)
-            apply(t, k, step)
-            counts[k] = counts[k] + step
+            apply(t, k, step)   -- apply reads counts[k] and counts[j] (for the spread term): j ~= k
             apply(t, j, -step)
-            counts[k] = counts[k] - step
             local v = J(t)
             if v < best - 1e-15 then
               s, best, improved = t, v, true
