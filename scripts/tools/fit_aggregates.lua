@@ -32,6 +32,54 @@ for _, name in ipairs(shapes:names()) do
 end
 if shapes_only then return end
 
+-- DPMP clusters as generated: SI and the size classes by their measured short axis (not the
+-- nominal envelope D the fit used). Clusters equal up to a lattice rotation share one measurement.
+local dpmp = require "aggregates.dpmp"
+local rng = require "lib.rng"
+local function canonical(cells)
+  local best
+  local perms = { { 1, 2, 3 }, { 2, 3, 1 }, { 3, 1, 2 }, { 1, 3, 2 }, { 3, 2, 1 }, { 2, 1, 3 } }
+  for _, p in ipairs(perms) do
+    for sx = -1, 1, 2 do for sy = -1, 1, 2 do for sz = -1, 1, 2 do
+      local t, lo = {}, { math.huge, math.huge, math.huge }
+      for e, c in ipairs(cells) do
+        t[e] = { sx * c[p[1]], sy * c[p[2]], sz * c[p[3]] }
+        for a = 1, 3 do lo[a] = math.min(lo[a], t[e][a]) end
+      end
+      local keys = {}
+      for e, c in ipairs(t) do keys[e] = (c[1] - lo[1]) .. "," .. (c[2] - lo[2]) .. "," .. (c[3] - lo[3]) end
+      table.sort(keys)
+      local k = table.concat(keys, ";")
+      if not best or k < best then best = k end
+    end end end
+  end
+  return best
+end
+local function measure_dpmp(fit, seed)
+  local r, cache, raw = rng.new(seed), {}, {}
+  local S, W, V, cls = 0, 0, 0, { 0, 0, 0 }
+  for _, c in ipairs(fit.candidates) do
+    for _ = 1, c.count do
+      local cells = dpmp.offsets(c.size, l0, r)
+      local keys = {}
+      for e, q in ipairs(cells) do keys[e] = q[1] .. "," .. q[2] .. "," .. q[3] end
+      table.sort(keys)
+      local rk = table.concat(keys, ";")
+      local m = raw[rk]
+      if not m then
+        local key = canonical(cells)
+        m = cache[key]
+        if not m then m = scc.geometry.aggregate_metrics(cells, l0); cache[key] = m end
+        raw[rk] = m
+      end
+      S, W, V = S + m.surface, W + 6 * m.volume / m.breadth, V + m.volume
+      local k = gradation.class_of(m.breadth)
+      cls[k] = cls[k] + m.volume
+    end
+  end
+  return W / S, { cls[1] / V, cls[2] / V, cls[3] / V }
+end
+
 local cells = math.floor(paper.concrete_volume / l0 ^ 3 + 0.5)
 for series, agg in ipairs({ paper.crushed_stone, paper.lca }) do
   for _, method in ipairs({ "si_dpmp", "dpmp" }) do
@@ -45,6 +93,11 @@ for series, agg in ipairs({ paper.crushed_stone, paper.lca }) do
     local ref = l0 == 0.010 and { ca = p5.ca, eps = p5.eps, mortar = p5.mortar, shapes = method == "si_dpmp" and paper.table6[series] or nil } or nil
     for _, line in ipairs(gradation.report(fit, { cells = cells, paper = ref, names = method == "si_dpmp" and shapes:names() or nil })) do
       print(line)
+    end
+    if method == "dpmp" then
+      local si, f = measure_dpmp(fit, 1)
+      out("DPMP clusters as generated (seed 1), by their measured short axis: SI %.3f; 5-10 / 10-20 / over 20 mm %.1f / %.1f / %.1f %%",
+          si, 100 * f[1], 100 * f[2], 100 * f[3])
     end
     out("objective J = %.3g (weights: volume %g, SI %g, FM %g, fractions %g, spread %g)", fit.objective, fit.weights.volume,
         fit.weights.shape_index, fit.weights.fineness_modulus, fit.weights.fractions, fit.weights.spread)
