@@ -18,14 +18,15 @@ local region = g.box{ min = { 0, 0, 0 }, max = { 0.2, 0.1, 0.1 } }  -- 20 x 10 x
 local si_fit = gradation.fit{ aggregate = paper.crushed_stone, l0 = l0, concrete_volume = 0.024 }
 local dpmp_fit = gradation.fit{ aggregate = paper.crushed_stone, l0 = l0, concrete_volume = 0.024, method = "dpmp" }
 
-local function build(seed, fit, fraction)
+local function build(seed, fit, fraction, tries)
   local scene = scc.scene{ dim = 3, spacing = l0, threads = 1 }
   local tank = g.open_box{ min = { 0, 0, 0 }, max = { 0.2, 0.1, 0.2 } }
   scene:walls(tank, { name = "tank" })
   scene:material{ name = "mortar", density = 2150, model = "newtonian", viscosity = 50 }
   scene:material{ name = "ca", density = 2720, model = "newtonian", viscosity = 50 }
   local info = concrete.place(scene, region, { dim = 3, spacing = l0, formwork = tank, mortar = "mortar", aggregate = "ca",
-                                               fraction = fraction or 0.342, gradation = fit or si_fit, seed = seed })
+                                               fraction = fraction or 0.342, gradation = fit or si_fit, seed = seed,
+                                               tries = tries })
   return scene, info
 end
 
@@ -118,7 +119,7 @@ s1:run{ t_end = 0.002, max_steps = 2, progress = false }
 -- placement jams long before 90 %
 local blocks = { l0 = l0, method = "si_dpmp", candidates = { { shape = "CO", size = 0.02, eps = 8, count = 1,
   cells = { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 1, 1, 0 }, { 0, 0, 1 }, { 1, 0, 1 }, { 0, 1, 1 }, { 1, 1, 1 } } } } }
-fails(function() build(1, blocks, 0.9) end, "concrete.place: CA fraction 0.9 not reached:")
+fails(function() build(1, blocks, 0.9, 50) end, "concrete.place: CA fraction 0.9 not reached:")
 local s4, i4 = build(4, si_fit, 0.6)
 assert(math.abs(i4.fraction - 0.6) <= 26 / 2000, "a higher fraction with the fitted mixture: " .. i4.fraction)
 fails(function() build(1, si_fit, 1.5) end, "concrete.place: fraction: expected in (0, 1), got 1.5")
