@@ -111,6 +111,20 @@ local s3, i3 = build(3, dpmp_fit)
 check(s3, i3, "dpmp")
 for _, b in ipairs(i3.bodies) do assert(b.shape == "DPMP" and (b.eps == 1 or b.eps == 2 or b.eps == 4)) end
 
+-- any solid the lattice accepts: a cylinder (radius 60 mm, 100 mm high) in an open box
+do
+  local scene = scc.scene{ dim = 3, spacing = l0, threads = 1 }
+  local tank = g.open_box{ min = { -0.1, -0.1, 0 }, max = { 0.1, 0.1, 0.2 } }
+  scene:walls(tank, { name = "tank" })
+  scene:material{ name = "mortar", density = 2150, model = "newtonian", viscosity = 50 }
+  scene:material{ name = "ca", density = 2720, model = "newtonian", viscosity = 50 }
+  local cyl = g.cylinder{ a = { 0, 0, 0 }, b = { 0, 0, 0.1 }, radius = 0.06 }
+  local info = concrete.place(scene, cyl, { dim = 3, spacing = l0, formwork = tank, mortar = "mortar", aggregate = "ca",
+                                            fraction = 0.342, gradation = si_fit, seed = 5 })
+  assert(info.points > 900 and info.points < 1300, "cylinder points " .. info.points)  -- pi 0.06^2 0.1 / l0^3 = 1131
+  assert(math.abs(info.ca_eps - info.target) <= 26 and info.ca_eps + info.mortar == info.points)
+end
+
 -- the step runs with the placed bodies
 s1:run{ t_end = 0.002, max_steps = 2, progress = false }
 
