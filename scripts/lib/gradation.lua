@@ -368,7 +368,6 @@ function M.fit(def)
   end
   for k = 1, K do cands[k].count = counts[k] end
   local m = measures(s)
-  m.mortar = nil
   return {
     method = method, l0 = l0, aggregate = a, weights = w, candidates = cands, objective = best,
     target = { eps = eps_t, volume = V_t, shape_index = si_t, fineness_modulus = fm_t,
