@@ -3,7 +3,15 @@
 #    Debian's interpreter exports its own Lua core, and two cores in one process break.
 #  - the sccflow program, which links liblua itself.
 file(GLOB SCC_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(scc_lua_objects OBJECT ${SCC_BINDING_SOURCES})
+# Lua parts of the module (scc.test, scc.expect, scc.run_tests) are compiled in as a string, so the
+# module needs no file beside it. configure_file re-runs when lua/test.lua changes.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/lua/test.lua SCC_TEST_LUA)
+if(SCC_TEST_LUA MATCHES "\\)scc_lua\"")
+  message(FATAL_ERROR "bindings/lua/test.lua must not contain the raw-string end )scc_lua\"")
+endif()
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/lua/embedded.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_lua.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lua/test.lua)
+add_library(scc_lua_objects OBJECT ${SCC_BINDING_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/embedded_lua.cpp)
 target_include_directories(scc_lua_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${LUA_INCLUDE_DIR})
 target_link_libraries(scc_lua_objects PUBLIC scc::engine scc::geometry PRIVATE scc_build_flags)
 target_compile_definitions(scc_lua_objects PRIVATE SCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SCC_VERSION="${PROJECT_VERSION}")
@@ -20,6 +28,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/sccflow.cpp)
 add_executable(sccflow cli/sccflow.cpp $<TARGET_OBJECTS:scc_lua_objects>)
 target_include_directories(sccflow PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${LUA_INCLUDE_DIR})
 target_link_libraries(sccflow PRIVATE scc::engine scc::geometry ${LUA_LIBRARIES} scc_build_flags)
-target_compile_definitions(sccflow PRIVATE SCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(sccflow PRIVATE SCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                           SCC_INSTALL_DATADIR="${CMAKE_INSTALL_DATADIR}")
 set_target_properties(sccflow PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()

@@ -1,13 +1,15 @@
 // luaopen_scc: the module table of `require "scc"`.
 //   scc.version, scc.scene{...}, scc.materials, scc.geometry, scc.param(name, default),
-//   scc.output_dir([name])
+//   scc.output_dir([name]), scc.clock(); scc.test, scc.expect, scc.run_tests (bindings/lua/test.lua)
 #include <lua.hpp>
 
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <system_error>
 
+#include "embedded_lua.hpp"
 #include "lua_util.hpp"
 #include "wrap_geometry.hpp"
 #include "wrap_scene.hpp"
@@ -89,6 +91,20 @@ int l_output_dir(lua_State* L) {
   return 1;
 }
 
+// scc.clock(): wall-clock seconds from a steady clock (for timing; only differences mean anything).
+int l_clock(lua_State* L) {
+  using namespace std::chrono;
+  lua_pushnumber(L, duration<double>(steady_clock::now().time_since_epoch()).count());
+  return 1;
+}
+
+// Runs bindings/lua/test.lua with the module table at the top of the stack.
+void add_test_functions(lua_State* L) {
+  if (luaL_loadbufferx(L, kTestLua, std::strlen(kTestLua), "=[scc test.lua]", "t") != LUA_OK) lua_error(L);
+  lua_pushvalue(L, -2);
+  lua_call(L, 1, 0);
+}
+
 }  // namespace
 }  // namespace scc::lua
 
@@ -104,5 +120,8 @@ extern "C" LUAMOD_API int luaopen_scc(lua_State* L) {
   lua_setfield(L, -2, "param");
   lua_pushcfunction(L, scc::lua::l_output_dir);
   lua_setfield(L, -2, "output_dir");
+  lua_pushcfunction(L, scc::lua::l_clock);
+  lua_setfield(L, -2, "clock");
+  scc::lua::add_test_functions(L);
   return 1;
 }

@@ -5,8 +5,10 @@ if(NOT SCC_HYPRE)
 endif()
 add_library(scc_engine STATIC ${SCC_ENGINE_SOURCES})
 add_library(scc::engine ALIAS scc_engine)
-target_include_directories(scc_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+# BUILD_INTERFACE: the installed package (find_package(sccflow)) has the headers under its include/.
+target_include_directories(scc_engine PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR})
+target_compile_features(scc_engine PUBLIC cxx_std_20)   # the headers use std::span
 target_link_libraries(scc_engine PUBLIC Eigen3::Eigen
                                  PRIVATE scc_build_flags ${CHOLMOD_LIBRARY} ${HDF5_C_LIBRARIES})
 target_include_directories(scc_engine SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})

@@ -14,7 +14,7 @@ doctest_discover_tests(scc_unit PROPERTIES LABELS unit)
 find_program(LUA_INTERPRETER NAMES lua5.4 REQUIRED)
 set(SCC_LUA_ENV
     "LUA_CPATH=${PROJECT_BINARY_DIR}/?.so;;"
-    "LUA_PATH=${PROJECT_SOURCE_DIR}/scripts/?.lua;${PROJECT_SOURCE_DIR}/scripts/?/init.lua;${PROJECT_SOURCE_DIR}/scripts/lib/?.lua;;"
+    "LUA_PATH=${PROJECT_SOURCE_DIR}/scripts/?.lua;${PROJECT_SOURCE_DIR}/scripts/?/init.lua;;"
     "SCC_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
     "SCC_BINARY_DIR=${PROJECT_BINARY_DIR}")
 file(GLOB SCC_LUA_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lua/test_*.lua)
@@ -57,3 +57,33 @@ else()
            --check ${PROJECT_SOURCE_DIR}/docs/scripting.md)
 endif()
 set_tests_properties(docs.parameters PROPERTIES LABELS "lua;docs" ENVIRONMENT "${SCC_LUA_ENV}")
+
+# The ```lua examples of the docs run (scripts/tools/doc_examples.lua): a changed API or a wrong
+# printed value in docs/scripting.md, docs/geometry.md or the README fails here. Under sccflow so
+# that --max-steps 5 keeps every scene:run short. Run by hand:
+#   build/sccflow scripts/tools/doc_examples.lua --max-steps 5 --quiet --out /tmp/doc_out \
+#                 --set files=docs/scripting.md,docs/geometry.md,README.md
+set(SCC_DOC_FILES "${PROJECT_SOURCE_DIR}/docs/scripting.md,${PROJECT_SOURCE_DIR}/docs/geometry.md,${PROJECT_SOURCE_DIR}/README.md")
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/doc_examples)
+add_test(NAME docs.examples
+         COMMAND sccflow ${PROJECT_SOURCE_DIR}/scripts/tools/doc_examples.lua --max-steps 5 --quiet
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/doc_examples/out --set files=${SCC_DOC_FILES}
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/doc_examples)
+set_tests_properties(docs.examples PROPERTIES LABELS "lua;docs" ENVIRONMENT "${SCC_LUA_ENV}")
+
+# The example test suite for users (sccflow test DIR): two mixes in a coarse 2D L-box, a few seconds.
+add_test(NAME suite.tests_example
+         COMMAND sccflow test ${PROJECT_SOURCE_DIR}/scripts/tests_example --threads 1
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(suite.tests_example PROPERTIES LABELS "lua;suite" ENVIRONMENT "${SCC_LUA_ENV}")
+
+# cmake --install into a temporary prefix; the installed program, a stock lua5.4 and a C++ program
+# built with find_package(sccflow) each run something from there (tests/install/check_install.cmake).
+if(NOT SCC_SANITIZE)
+  add_test(NAME install.prefix
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test -DLUA=${LUA_INTERPRETER}
+                   -DCXX=${CMAKE_CXX_COMPILER} -DGENERATOR=${CMAKE_GENERATOR}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
+  set_tests_properties(install.prefix PROPERTIES LABELS install TIMEOUT 240)
+endif()

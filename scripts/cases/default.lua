@@ -1,6 +1,7 @@
--- The built-in default case (`sccflow` with no argument): the paper's L-box with rebars, SPMP,
--- concrete No. 1 (simplified VGM, wall slip, rebar restraint; Table 4), at 25 mm particles so that
--- it finishes in a few minutes on a small machine. Every --set of lbox_spmp.lua applies here too:
+-- The default case (sccflow with no script): the paper's L-box, concrete No. 1, 25 mm, 15 s.
+-- The paper's L-box with rebars, SPMP, concrete No. 1 (simplified VGM, wall slip, rebar restraint;
+-- Table 4), at 25 mm particles so that it finishes in a few minutes on a small machine. Every --set
+-- of lbox_spmp.lua applies here too:
 --   sccflow scripts/cases/default.lua --set spacing=0.0125
 params = params or {}
 if params.spacing == nil then params.spacing = 0.025 end

@@ -1,6 +1,6 @@
 -- A small 3D L-box with a Bingham fluid (bi-viscosity), the gate lifted over 2.5 s, no rebars.
 local scc = require "scc"
-local lbox = require "lib.lbox"
+local lbox = require "scc.lbox"
 
 local spacing = scc.param("spacing", 0.02)
 local scene, info = lbox.build({ name = "bingham", density = 2300, model = "bingham",

@@ -1,9 +1,10 @@
--- The paper's L-box with rebars, SPMP (one concrete particle kind, simplified VGM, Eqs. 4-7), wall
--- slip (Eq. 18) and rebar restraint (Eq. 17) with the Table 4 constants of concrete No. 1 or No. 2.
+-- The paper's L-box with rebars, SPMP, concrete No. 1 or No. 2 (--set series=1|2, spacing=...).
+-- One concrete particle kind (simplified VGM, Eqs. 4-7), wall slip (Eq. 18) and rebar restraint
+-- (Eq. 17) with the Table 4 constants of concrete No. 1 or No. 2.
 -- Runs until the flow stops (or t_end); prints the heights at I-IV, the flow time and the wall time.
 --   sccflow scripts/cases/lbox_spmp.lua --set series=2 --set spacing=0.01
 local scc = require "scc"
-local lbox = require "lib.lbox"
+local lbox = require "scc.lbox"
 
 local series = scc.param("series", 1)            -- 1: crushed stone, 2: LCA
 local spacing = scc.param("spacing", 0.02)        -- m (the paper: 0.01; 0.02 runs in minutes)

@@ -1,7 +1,8 @@
--- Slump-flow test (JIS A 1150 / EN 12350-8 cone: 300 mm high, 200 mm base, 100 mm top) of the
--- paper's concretes, SPMP with the simplified VGM (Table 4) on a steel base plate with wall slip
--- (Eq. 18). The cone is lifted at `lift_speed`; the script prints the slump flow (mean spread
--- diameter), t500 (time to a 500 mm spread) and the slump, and writes the run for ParaView.
+-- Slump-flow test of the paper's concretes (cone lifted from a steel plate; SF, t500, slump).
+-- The JIS A 1150 / EN 12350-8 cone (300 mm high, 200 mm base, 100 mm top), SPMP with the
+-- simplified VGM (Table 4) on a steel base plate with wall slip (Eq. 18). The cone is lifted at
+-- `lift_speed`; the script prints the slump flow (mean spread diameter), t500 (time to a 500 mm
+-- spread) and the slump, and writes the run for ParaView.
 -- The paper withholds its measured SL, SF and t500 (Table 2) as an independent check.
 --   sccflow scripts/cases/slump_flow.lua --set series=2 --set spacing=0.01
 local scc = require "scc"

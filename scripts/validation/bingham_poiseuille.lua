@@ -25,7 +25,7 @@
 -- Bounds: plug velocity error < 3 %, plug half-width error < 10 %, profile L2 error < 3 %.
 
 local scc = require "scc"
-local V = require "lib.validation"
+local V = require "scc.validation"
 
 local H, rho, eta = 0.02, 1000, 1.0
 local a = H / 2

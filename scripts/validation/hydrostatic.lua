@@ -14,7 +14,7 @@
 -- away); error = |p_mean - rho g (h_s - y_mean)| / (rho g (h_s - y_mean)). Bound: < 2 %.
 
 local scc = require "scc"
-local V = require "lib.validation"
+local V = require "scc.validation"
 
 local dim = scc.param("dim", 2)
 local l0 = scc.param("l0", 0.01)

@@ -12,7 +12,7 @@
 -- fall from the coarsest to the finest resolution run, and the observed order is printed.
 
 local scc = require "scc"
-local V = require "lib.validation"
+local V = require "scc.validation"
 
 local H, rho, eta, umax = 0.02, 1000, 1.0, 0.01
 local nu = eta / rho

@@ -21,7 +21,7 @@
 -- and a steady speed: the mean over [0.75, 1] s within 10 % of the mean over [0.5, 0.75] s.
 
 local scc = require "scc"
-local V = require "lib.validation"
+local V = require "scc.validation"
 local g = scc.geometry
 
 local R0, h, depth = 0.02, 0.1, 0.5

@@ -25,7 +25,7 @@
 -- (u_centre = f H^2 / (8 nu) = 0.01 m/s); profile L2 error < 5 % (a sanity bound).
 
 local scc = require "scc"
-local V = require "lib.validation"
+local V = require "scc.validation"
 
 local H, rho, eta = 0.02, 1000, 1.0
 local nu = eta / rho

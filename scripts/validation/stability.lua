@@ -304,7 +304,7 @@ end)
 -- 8. VGM in the 3D L-box (scripts/lib/lbox.lua) at l0 = 20 mm, no rebars, gate lifting; a few
 --    hundred steps.
 case("lbox_vgm_3d", "bounded", "VGM concrete_1 in the 3D L-box, l0 = 20 mm, 300 steps", function()
-  local lbox = require "lib.lbox"
+  local lbox = require "scc.lbox"
   local rho = 2330
   local mat = scc.materials.table4("concrete_1", { name = "concrete", density = rho })
   local l0 = scc.param("lbox_spacing", 0.02)

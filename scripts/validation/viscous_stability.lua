@@ -17,7 +17,7 @@
 -- The "error" in the CSV row is max speed / sqrt(2 g H).
 
 local scc = require "scc"
-local V = require "lib.validation"
+local V = require "scc.validation"
 
 local l0 = scc.param("l0", 0.005)
 local eta = scc.param("viscosity", 1000)

@@ -2,7 +2,7 @@
 -- gate lift: the concrete must pass under the gate and the first rebar, keep its particles, and
 -- stand higher in the vertical room than downstream.
 local scc = require "scc"
-local lbox = require "lib.lbox"
+local lbox = require "scc.lbox"
 
 local m = scc.materials.table4("concrete_1")
 m.name, m.density = "concrete_1", 2300

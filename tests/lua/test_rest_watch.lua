@@ -1,7 +1,7 @@
 -- The L-box rest rule (lbox.rest_watch, docs/lbox.md): the flow is at rest when, over the last
 -- window, the least-squares rates of the heights at I-IV and of the front are all below the speed.
 -- A stand-in scene gives heights and a front as functions of time.
-local lbox = require "lib.lbox"
+local lbox = require "scc.lbox"
 
 local function fake(front_of_t, h1_of_t)
   local s = { t = 0 }

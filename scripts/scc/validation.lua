@@ -1,8 +1,8 @@
 -- Shared helper of the validation scripts (scripts/validation/*.lua): printing, the results CSV
--- and the pass/fail check. Each script requires it as `require "lib.validation"` under sccflow
--- (or `require "validation"` with scripts/lib on LUA_PATH).
+-- and the pass/fail check. Each script requires it as `require "scc.validation"` (scripts/ on the
+-- Lua path: sccflow sets it; installed as share/lua/5.4/scc/validation.lua).
 --
---   local V = require "lib.validation"
+--   local V = require "scc.validation"
 --   local clock = V.clock()                       -- wall time of the case
 --   V.record{ case = "poiseuille", resolution = 20, dt = 1e-3, error = 0.011, wall_time_s = clock() }
 --   V.check("poiseuille L2 error", 0.011, 0.02)   -- error() when value >= bound

@@ -1,0 +1,1 @@
+-- not a test file: sccflow test must find no test_*.lua here
