@@ -1,0 +1,73 @@
+-- scripts/tools/doc_examples.lua (ctest docs.examples) catches a stale doc: a block that raises an
+-- error, a print that differs from its "--> text" and one never reached, each named by the
+-- Markdown line; a "-- doc: skip" block is not run; a good document passes.
+local bindir = assert(os.getenv("SCC_BINARY_DIR"), "SCC_BINARY_DIR must name the build directory")
+local srcdir = assert(os.getenv("SCC_SOURCE_DIR"), "SCC_SOURCE_DIR must name the source directory")
+local tool = srcdir .. "/scripts/tools/doc_examples.lua"
+local tmp = os.tmpname()
+
+local function write(path, text)
+  local f = assert(io.open(path, "w"))
+  f:write(text)
+  f:close()
+end
+local function read(path)
+  local f = io.open(path, "r")
+  local s = f and f:read("a") or ""
+  if f then f:close() end
+  return s
+end
+local function run(md)
+  local ok, how, code = os.execute(("%q %q --quiet --max-steps 2 --out %q --set files=%q >%q 2>%q")
+    :format(bindir .. "/sccflow", tool, tmp .. "_out", md, tmp .. ".out", tmp .. ".err"))
+  assert(how == "exit", "sccflow did not exit normally")
+  return code, read(tmp .. ".out"), read(tmp .. ".err")
+end
+local function has(s, part, what)
+  assert(s:find(part, 1, true), ("%s: expected %q in:\n%s"):format(what, part, s))
+end
+
+local good = tmp .. "_good.md"
+write(good, table.concat({
+  "# A page",                                          -- 1
+  "```lua",                                            -- 2
+  "local x = 6 * 7",                                   -- 3
+  "print(x, scc.version ~= nil)   --> 42 true",        -- 4
+  "```",                                               -- 5
+  "Text between the blocks.",                          -- 6
+  "```lua",                                            -- 7
+  "print(x / 4)   --> 10.5",                           -- 8: sees x of the first block
+  "print(math.pi)  --> 3.14...",                       -- 9
+  "```",                                               -- 10
+  "```lua",                                            -- 11
+  "-- doc: skip",                                      -- 12
+  "this is not Lua",                                   -- 13
+  "```",                                               -- 14
+}, "\n") .. "\n")
+local code, out, err = run(good)
+assert(code == 0, "a good page: exit 0, got " .. tostring(code) .. "\n" .. out .. err)
+has(out, "2 blocks run, 1 skipped, 3 printed values checked", "good page")
+
+local bad = tmp .. "_bad.md"
+write(bad, table.concat({
+  "# A stale page",                                    -- 1
+  "```lua",                                            -- 2
+  "print(1 + 1)   --> 3",                              -- 3: differs
+  "if false then print('x') --> x",                    -- 4: never reached
+  "end",                                               -- 5
+  "```",                                               -- 6
+}, "\n") .. "\n")
+code, out, err = run(bad)
+assert(code == 1, "a stale page: exit 1, got " .. tostring(code))
+has(err, bad .. ":3: printed \"2\", the doc says \"3\"", "a wrong print")
+has(err, bad .. ":4: this print was never reached", "a print never reached")
+
+local broken = tmp .. "_broken.md"
+write(broken, "# Title\n\n```lua\nlocal s = scc.scene{ spacing = -1 }\n```\n")
+code, out, err = run(broken)
+assert(code == 1, "an error in a block: exit 1")
+has(err, broken .. ":4: scc.scene: spacing: expected > 0, got -1", "an error names the Markdown line")
+
+for _, p in ipairs{ tmp, tmp .. ".out", tmp .. ".err", good, bad, broken } do os.remove(p) end
+os.remove(tmp .. "_out")
+print("test_doc_examples: ok")
