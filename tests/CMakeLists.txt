@@ -87,3 +87,29 @@ if(NOT SCC_SANITIZE)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
   set_tests_properties(install.prefix PROPERTIES LABELS install TIMEOUT 240)
 endif()
+
+# scripts/plot/*.py (matplotlib, h5py): run when a python3 that has both is found (Debian's
+# /usr/bin/python3 with python3-matplotlib python3-h5py); otherwise the test is not defined.
+set(SCC_PLOT_PYTHON "" CACHE FILEPATH "python3 with matplotlib and h5py for the plot test (empty: search)")
+if(NOT SCC_PLOT_PYTHON)
+  find_program(SCC_PYTHON3_ON_PATH NAMES python3)
+  foreach(candidate ${SCC_PYTHON3_ON_PATH} /usr/bin/python3)
+    if(candidate AND EXISTS ${candidate})
+      execute_process(COMMAND ${candidate} -c "import matplotlib, h5py, numpy" RESULT_VARIABLE rc
+                      OUTPUT_QUIET ERROR_QUIET)
+      if(rc EQUAL 0)
+        set(SCC_PLOT_PYTHON ${candidate} CACHE FILEPATH "python3 with matplotlib and h5py for the plot test" FORCE)
+        break()
+      endif()
+    endif()
+  endforeach()
+endif()
+if(SCC_PLOT_PYTHON AND NOT SCC_SANITIZE)
+  message(STATUS "sccflow: plot test with ${SCC_PLOT_PYTHON}")
+  add_test(NAME plot.scripts COMMAND ${LUA_INTERPRETER} ${CMAKE_CURRENT_SOURCE_DIR}/plot/test_plots.lua
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(plot.scripts PROPERTIES LABELS "lua;plot"
+                       ENVIRONMENT "${SCC_LUA_ENV};SCC_PLOT_PYTHON=${SCC_PLOT_PYTHON}")
+else()
+  message(STATUS "sccflow: no python3 with matplotlib and h5py: plot test left out")
+endif()
