@@ -1,8 +1,9 @@
 -- scripts/plot/*.py on a fresh small run: a 2D L-box (20 mm, 0.2 s) with frames and an L-box probe
 -- series, and a results CSV in the validation format. Each script must exit 0, write a PNG and
 -- print what it read; bad input must exit 1 with a message. (ctest plot.scripts, when a python3
--- with matplotlib and h5py was found: SCC_PLOT_PYTHON.)
+-- with matplotlib and h5py was found: SCC_PLOT_PYTHON.) Written with scc.test / scc.expect.
 local scc = require "scc"
+local E = scc.expect
 local lbox = require "scc.lbox"
 local python = assert(os.getenv("SCC_PLOT_PYTHON"), "SCC_PLOT_PYTHON must name a python3 with matplotlib and h5py")
 local srcdir = assert(os.getenv("SCC_SOURCE_DIR"), "SCC_SOURCE_DIR must name the source directory")
@@ -17,7 +18,7 @@ local r = scene:run{ t_end = 0.2, progress = false, output = dir .. "/run.h5", e
                      probes = { every = 0.05, csv = dir .. "/heights.csv", columns = {
                        { "h_I", h(1) }, { "h_II", h(2) }, { "h_III", h(3) }, { "h_IV", h(4) },
                        { "front", function(s) return s:flow_front{ axis = "x", sign = 1 } end } } } }
-assert(r.frames == 3, "frames: " .. r.frames)
+E.equal(r.frames, 3, "frames of the small run")
 local f = assert(io.open(dir .. "/validation.csv", "w"))
 f:write("case,resolution,dt,error,wall_time_s\npoiseuille,10,0.002,0.03,1.9\npoiseuille,20,0.002,0.0108,6.3\n",
         "hydrostatic_2d,20,0.001,0.0081,1.0\npoiseuille,20,0.002,0.0110,6.0\n")
@@ -37,40 +38,45 @@ local function png(path)
   local head = fh:read(8)
   local size = fh:seek("end")
   fh:close()
-  assert(head == "\137PNG\r\n\26\n", path .. " is not a PNG")
-  assert(size > 5000, path .. " is suspiciously small: " .. size .. " bytes")
+  E.equal(head, "\137PNG\r\n\26\n", path .. ": the PNG signature")
+  E.that(size > 5000, path .. " is suspiciously small: " .. size .. " bytes")
 end
 local function has(s, part, what)
-  assert(s:find(part, 1, true), ("%s: expected %q in:\n%s"):format(what, part, s))
+  E.that(s:find(part, 1, true), ("%s: expected %q in:\n%s"):format(what, part, s))
 end
 
-local code, out = run("probes.py", ("%q --out %q"):format(dir .. "/heights.csv", dir .. "/heights.png"))
-assert(code == 0, "probes.py: exit " .. tostring(code) .. "\n" .. out)
-has(out, "5 rows, t = 0 .. 0.2 s, columns h_I, h_II, h_III, h_IV, front", "probes.py summary")
-png(dir .. "/heights.png")
-code, out = run("probes.py", ("%q --columns front,nothere"):format(dir .. "/heights.csv"))
-assert(code == 1, "probes.py with an unknown column: exit 1")
-has(out, "probes.py: error: --columns: no column 'nothere'", "probes.py bad column")
+scc.test("probes.py: the L-box series in two panels; an unknown column is an error", function()
+  local code, out = run("probes.py", ("%q --out %q"):format(dir .. "/heights.csv", dir .. "/heights.png"))
+  E.equal(code, 0, "probes.py exit code (" .. out .. ")")
+  has(out, "5 rows, t = 0 .. 0.2 s, columns h_I, h_II, h_III, h_IV, front", "probes.py summary")
+  png(dir .. "/heights.png")
+  code, out = run("probes.py", ("%q --columns front,nothere"):format(dir .. "/heights.csv"))
+  E.equal(code, 1, "probes.py exit code with an unknown column")
+  has(out, "probes.py: error: --columns: no column 'nothere'", "probes.py bad column")
+end)
 
-code, out = run("validation.py", ("%q --out %q"):format(dir .. "/validation.csv", dir .. "/validation.png"))
-assert(code == 0, "validation.py: exit " .. tostring(code) .. "\n" .. out)
-has(out, "3 rows, 2 cases", "validation.py keeps the last row of a repeated (case, resolution, dt)")
-has(out, "res 20: error 0.011 in 6 s", "validation.py uses the last row")
-png(dir .. "/validation.png")
-code, out = run("validation.py", ("%q --all --out %q"):format(dir .. "/validation.csv", dir .. "/validation_all.png"))
-has(out, "4 rows, 2 cases", "validation.py --all")
-code, out = run("validation.py", ("%q"):format(dir .. "/heights.csv"))
-assert(code == 1, "validation.py on a probe CSV: exit 1")
-has(out, "missing column(s) case, resolution, dt, error, wall_time_s", "validation.py bad file")
+scc.test("validation.py: last row per case and resolution, --all every row; a probe CSV is refused", function()
+  local code, out = run("validation.py", ("%q --out %q"):format(dir .. "/validation.csv", dir .. "/validation.png"))
+  E.equal(code, 0, "validation.py exit code (" .. out .. ")")
+  has(out, "3 rows, 2 cases", "validation.py keeps the last row of a repeated (case, resolution, dt)")
+  has(out, "res 20: error 0.011 in 6 s", "validation.py uses the last row")
+  png(dir .. "/validation.png")
+  code, out = run("validation.py", ("%q --all --out %q"):format(dir .. "/validation.csv", dir .. "/validation_all.png"))
+  has(out, "4 rows, 2 cases", "validation.py --all")
+  code, out = run("validation.py", ("%q"):format(dir .. "/heights.csv"))
+  E.equal(code, 1, "validation.py exit code on a probe CSV")
+  has(out, "missing column(s) case, resolution, dt, error, wall_time_s", "validation.py bad file")
+end)
 
-code, out = run("surface.py", ("%q --time 0 0.2 --out %q"):format(dir .. "/run.h5", dir .. "/surface.png"))
-assert(code == 0, "surface.py: exit " .. tostring(code) .. "\n" .. out)
-has(out, "t = 0.000 s: 300 particles, surface from x = 0.000 to 0.200 m, highest 0.600 m", "surface.py at t = 0")
-has(out, "t = 0.200 s: 300 particles", "surface.py at t = 0.2")
-png(dir .. "/surface.png")
-code, out = run("surface.py", ("%q --time 5"):format(dir .. "/run.h5"))
-assert(code == 1, "surface.py with a time outside the run: exit 1")
-has(out, "--time 5: the run has frames from 0 to 0.2 s only", "surface.py bad time")
+scc.test("surface.py: profiles at two times from the HDF5 frames; a time outside the run is an error", function()
+  local code, out = run("surface.py", ("%q --time 0 0.2 --out %q"):format(dir .. "/run.h5", dir .. "/surface.png"))
+  E.equal(code, 0, "surface.py exit code (" .. out .. ")")
+  has(out, "t = 0.000 s: 300 particles, surface from x = 0.000 to 0.200 m, highest 0.600 m", "surface.py at t = 0")
+  has(out, "t = 0.200 s: 300 particles", "surface.py at t = 0.2")
+  png(dir .. "/surface.png")
+  code, out = run("surface.py", ("%q --time 5"):format(dir .. "/run.h5"))
+  E.equal(code, 1, "surface.py exit code with a time outside the run")
+  has(out, "--time 5: the run has frames from 0 to 0.2 s only", "surface.py bad time")
+end)
 
-os.execute(("rm -rf %q"):format(dir))
-print("test_plots: ok")
+scc.test("clean up", function() E.that(os.execute(("rm -rf %q"):format(dir)), "rm -rf " .. dir) end)
