@@ -49,6 +49,11 @@ if(SCC_SANITIZE)
   target_link_options(scc_build_flags INTERFACE -fsanitize=address,undefined)
 endif()
 
+# Install directories (relative to the prefix; sccflow finds them from its own place, see below).
+set(SCC_LUA_MODULE_DIR ${CMAKE_INSTALL_LIBDIR}/lua/5.4 CACHE STRING "Install directory of scc.so (relative to the prefix)")
+set(SCC_LUA_SCRIPT_DIR ${CMAKE_INSTALL_DATADIR}/lua/5.4 CACHE STRING "Install directory of the scc/*.lua libraries")
+set(SCC_DATA_DIR ${CMAKE_INSTALL_DATADIR}/sccflow)   # cases/, tests_example/
+
 add_subdirectory(engine)
 add_subdirectory(geometry)
 add_subdirectory(bindings)
@@ -59,16 +64,13 @@ add_subdirectory(bindings)
 #   P/share/lua/5.4/scc/*.lua         the shared Lua libraries (require "scc.lbox"; LUA_PATH P/share/lua/5.4/?.lua)
 #   P/share/sccflow/cases/*.lua       the example cases (sccflow --list); tests_example/ the example suite
 #   P/include/scc/..., P/lib/libscc_engine.a, P/lib/cmake/sccflow/   find_package(sccflow): scc::engine
-set(SCC_LUA_MODULE_DIR ${CMAKE_INSTALL_LIBDIR}/lua/5.4 CACHE STRING "Install directory of scc.so (relative to the prefix)")
-set(SCC_LUA_SCRIPT_DIR ${CMAKE_INSTALL_DATADIR}/lua/5.4 CACHE STRING "Install directory of the scc/*.lua libraries")
 set(SCC_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/sccflow)
 if(TARGET sccflow)
   install(TARGETS sccflow RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 install(TARGETS scc LIBRARY DESTINATION ${SCC_LUA_MODULE_DIR})
 install(DIRECTORY scripts/scc DESTINATION ${SCC_LUA_SCRIPT_DIR} FILES_MATCHING PATTERN "*.lua")
-install(DIRECTORY scripts/cases scripts/tests_example DESTINATION ${CMAKE_INSTALL_DATADIR}/sccflow
-        FILES_MATCHING PATTERN "*.lua")
+install(DIRECTORY scripts/cases scripts/tests_example DESTINATION ${SCC_DATA_DIR} FILES_MATCHING PATTERN "*.lua")
 
 # The CMake package: the engine library with its public headers. Its private dependencies that are
 # libraries files (HDF5, CHOLMOD, hypre) are recorded by path; the targets it links are found again by

@@ -28,7 +28,10 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/sccflow.cpp)
 add_executable(sccflow cli/sccflow.cpp $<TARGET_OBJECTS:scc_lua_objects>)
 target_include_directories(sccflow PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${LUA_INCLUDE_DIR})
 target_link_libraries(sccflow PRIVATE scc::engine scc::geometry ${LUA_LIBRARIES} scc_build_flags)
+# Where an installed sccflow finds its files, relative to the prefix (top-level CMakeLists.txt).
 target_compile_definitions(sccflow PRIVATE SCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                           SCC_INSTALL_DATADIR="${CMAKE_INSTALL_DATADIR}")
+                                           SCC_INSTALL_BINDIR="${CMAKE_INSTALL_BINDIR}"
+                                           SCC_INSTALL_LUADIR="${SCC_LUA_SCRIPT_DIR}"
+                                           SCC_INSTALL_CASESDIR="${SCC_DATA_DIR}/cases")
 set_target_properties(sccflow PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()

@@ -30,8 +30,15 @@ extern "C" int luaopen_scc(lua_State* L);
 
 namespace {
 
-#ifndef SCC_INSTALL_DATADIR
-#define SCC_INSTALL_DATADIR "share"
+// The install layout, relative to the prefix (set by bindings/CMakeLists.txt).
+#ifndef SCC_INSTALL_BINDIR
+#define SCC_INSTALL_BINDIR "bin"
+#endif
+#ifndef SCC_INSTALL_LUADIR
+#define SCC_INSTALL_LUADIR "share/lua/5.4"
+#endif
+#ifndef SCC_INSTALL_CASESDIR
+#define SCC_INSTALL_CASESDIR "share/sccflow/cases"
 #endif
 
 const char* kUsage =
@@ -149,13 +156,18 @@ Layout layout() {
   namespace fs = std::filesystem;
   if (const char* env = std::getenv("SCC_SCRIPTS"); env && *env)
     return {env, std::string(env) + "/cases", "SCC_SCRIPTS"};
+  // Installed: the program is PREFIX/SCC_INSTALL_BINDIR/sccflow and PREFIX/SCC_INSTALL_CASESDIR exists.
   std::error_code ec;
   fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
-    fs::path prefix = exe.parent_path().parent_path();
-    fs::path cases = prefix / SCC_INSTALL_DATADIR / "sccflow" / "cases";
-    if (exe.parent_path().filename() == "bin" && fs::is_directory(cases, ec))
-      return {(prefix / SCC_INSTALL_DATADIR / "lua" / "5.4").string(), cases.string(), "installed"};
+    fs::path bindir = fs::path(SCC_INSTALL_BINDIR).lexically_normal();
+    fs::path prefix = exe.parent_path();
+    for (const fs::path& part : bindir)  // one level up per component of the bin directory
+      if (!part.empty()) prefix = prefix.parent_path();
+    bool bindir_matches = (prefix / bindir).lexically_normal() == exe.parent_path().lexically_normal();
+    fs::path cases = prefix / SCC_INSTALL_CASESDIR;
+    if (bindir_matches && fs::is_directory(cases, ec))
+      return {(prefix / SCC_INSTALL_LUADIR).string(), cases.string(), "installed"};
   }
 #ifdef SCC_SOURCE_DIR
   std::string scripts = std::string(SCC_SOURCE_DIR) + "/scripts";
@@ -192,8 +204,8 @@ lua_State* new_state(const Options& o, const std::string& script) {
   lua_setfield(L, -2, "scc");
   lua_pop(L, 1);
   std::string dir = layout().lua_dir;
-  std::string here = std::filesystem::path(script).parent_path().string();
-  if (here.empty()) here = ".";
+  std::filesystem::path parent = std::filesystem::path(script).parent_path();
+  std::string here = parent.empty() ? std::string(".") : parent.string();
   std::string path = dir + "/?.lua;" + dir + "/?/init.lua;" + here + "/?.lua;";
   lua_getfield(L, -1, "path");
   path += lua_tostring(L, -1) ? lua_tostring(L, -1) : "";
