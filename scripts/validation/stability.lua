@@ -301,7 +301,7 @@ case("empty_scene", "bounded", "walls only, scene:run must raise a clear error",
   return { rec = rec, bounded = ok, note = ok and ("message: " .. msg) or ("unexpected: " .. tostring(rec.error)) }
 end)
 
--- 8. VGM in the 3D L-box (scripts/lib/lbox.lua) at l0 = 20 mm, no rebars, gate lifting; a few
+-- 8. VGM in the 3D L-box (scripts/scc/lbox.lua) at l0 = 20 mm, no rebars, gate lifting; a few
 --    hundred steps.
 case("lbox_vgm_3d", "bounded", "VGM concrete_1 in the 3D L-box, l0 = 20 mm, 300 steps", function()
   local lbox = require "scc.lbox"
