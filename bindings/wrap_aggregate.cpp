@@ -1,5 +1,5 @@
 // scc.geometry.aggregate_metrics(offsets, l0): the shape metrics of a numerical CA particle
-// (geometry/aggregate.hpp) for the Lua shape libraries (scripts/aggregates/, docs/aggregates.md).
+// (geometry/aggregate.hpp) for the Lua shape libraries (scripts/scc/aggregates/, docs/aggregates.md).
 #include <array>
 #include <cmath>
 #include <cstdio>

@@ -15,11 +15,11 @@
 -- At the default spacing of 20 mm (a quick look) every CA is at least 20 mm across, so the 5-10 mm
 -- fraction cannot be matched: the fit printed first says how far it lands.
 local scc = require "scc"
-local lbox = require "lib.lbox"
-local concrete = require "lib.concrete"
-local gradation = require "lib.gradation"
-local seg = require "lib.segregation"
-local paper = require "aggregates.paper"
+local lbox = require "scc.lbox"
+local concrete = require "scc.concrete"
+local gradation = require "scc.gradation"
+local seg = require "scc.segregation"
+local paper = require "scc.aggregates.paper"
 
 local spacing = scc.param("spacing", 0.02)        -- m (the paper: 0.01)
 local method = scc.param("method", "si_dpmp")     -- "si_dpmp" or "dpmp"

@@ -5,7 +5,7 @@
 --   sccflow scripts/studies/lbox2d_dt.lua [--set dts=0.0005,0.001,0.002,0.004,0.008]
 --        [--set times=1,2,5,10,20] [--set spacing=0.01] [--set set_KEY=VALUE (a scene option)]
 local scc = require "scc"
-local lbox = require "lib.lbox"
+local lbox = require "scc.lbox"
 
 local function list(s)
   local out = {}

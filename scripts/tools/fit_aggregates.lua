@@ -4,20 +4,20 @@
 --     [--set weight_fractions=1] [--set weight_fm=1] [--set weight_si=1]
 -- (or: LUA_CPATH="build/?.so;;" LUA_PATH="scripts/?.lua;;" lua5.4 scripts/tools/fit_aggregates.lua)
 local scc = require "scc"
-local shapes = require "aggregates.shapes"
-local paper = require "aggregates.paper"
-local gradation = require "lib.gradation"
+local shapes = require "scc.aggregates.shapes"
+local paper = require "scc.aggregates.paper"
+local gradation = require "scc.gradation"
 
 local l0 = scc.param("spacing", 0.010)           -- m, EP size (the paper: 10 mm)
 local max_size = scc.param("max_size", 0.040)    -- m, largest nominal breadth tried
 local shapes_only = scc.param("shapes_only", 0) == 1
--- weights of the fit's objective (lib/gradation.lua; defaults 1, 1, 1; the EP total 100)
+-- weights of the fit's objective (scc/gradation.lua; defaults 1, 1, 1; the EP total 100)
 local weights = { fractions = scc.param("weight_fractions", 1), fineness_modulus = scc.param("weight_fm", 1),
                   shape_index = scc.param("weight_si", 1) }
 
 local function out(fmt, ...) print(string.format(fmt, ...)) end
 
-out("Shape library (scripts/aggregates/shapes.lua) on l0 = %g mm: union of EP cubes, short axis = breadth", l0 * 1000)
+out("Shape library (scripts/scc/aggregates/shapes.lua) on l0 = %g mm: union of EP cubes, short axis = breadth", l0 * 1000)
 out("%-5s %4s %5s %10s %10s %8s %8s %8s %6s  %s", "shape", "n", "EPs", "V [cm3]", "S [cm2]", "L [mm]", "d [mm]", "t [mm]", "SI", "class")
 local n_max = math.floor(max_size / l0 + 1e-9)
 for _, name in ipairs(shapes:names()) do
@@ -34,8 +34,8 @@ if shapes_only then return end
 
 -- DPMP clusters as generated: SI and the size classes by their measured short axis (not the
 -- nominal envelope D the fit used). Clusters equal up to a lattice rotation share one measurement.
-local dpmp = require "aggregates.dpmp"
-local rng = require "lib.rng"
+local dpmp = require "scc.aggregates.dpmp"
+local rng = require "scc.rng"
 local function canonical(cells)
   local best
   local perms = { { 1, 2, 3 }, { 2, 3, 1 }, { 3, 1, 2 }, { 1, 3, 2 }, { 3, 2, 1 }, { 2, 1, 3 } }

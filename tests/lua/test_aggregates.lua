@@ -1,12 +1,12 @@
--- Aggregates: the shape library (scripts/aggregates/shapes.lua) and its errors, the CGAL shape
--- metrics from Lua, DPMP envelopes, Eqs. 1-3 (scripts/lib/shape_index.lua) and the fit
--- (scripts/lib/gradation.lua) on a case with one exact answer.
+-- Aggregates: the shape library (scripts/scc/aggregates/shapes.lua) and its errors, the CGAL shape
+-- metrics from Lua, DPMP envelopes, Eqs. 1-3 (scripts/scc/shape_index.lua) and the fit
+-- (scripts/scc/gradation.lua) on a case with one exact answer.
 local scc = require "scc"
-local shapes = require "aggregates.shapes"
-local dpmp = require "aggregates.dpmp"
-local si = require "lib.shape_index"
-local gradation = require "lib.gradation"
-local rng = require "lib.rng"
+local shapes = require "scc.aggregates.shapes"
+local dpmp = require "scc.aggregates.dpmp"
+local si = require "scc.shape_index"
+local gradation = require "scc.gradation"
+local rng = require "scc.rng"
 
 local function fails(fn, expected)
   local ok, err = pcall(fn)

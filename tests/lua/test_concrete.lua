@@ -1,11 +1,11 @@
--- Two-phase concrete placement (scripts/lib/concrete.lua): CA fraction reached, no lattice point
+-- Two-phase concrete placement (scripts/scc/concrete.lua): CA fraction reached, no lattice point
 -- used twice, every CA a rotated copy of its cluster, seeds repeatable, other seeds other packings,
 -- DPMP envelopes, and the errors.
 local scc = require "scc"
 local g = scc.geometry
-local concrete = require "lib.concrete"
-local gradation = require "lib.gradation"
-local paper = require "aggregates.paper"
+local concrete = require "scc.concrete"
+local gradation = require "scc.gradation"
+local paper = require "scc.aggregates.paper"
 
 local function fails(fn, expected)
   local ok, err = pcall(fn)

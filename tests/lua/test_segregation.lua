@@ -1,7 +1,7 @@
--- Segregation probes (scripts/lib/segregation.lua) on a constructed particle set with answers by
+-- Segregation probes (scripts/scc/segregation.lua) on a constructed particle set with answers by
 -- hand, the scene wrapper, and Eq. 20.
 local scc = require "scc"
-local seg = require "lib.segregation"
+local seg = require "scc.segregation"
 
 local function near(a, b, tol, what)
   assert(math.abs(a - b) <= tol, ("%s: %.12g, expected %.12g"):format(what, a, b))

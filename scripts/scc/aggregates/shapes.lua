@@ -9,7 +9,7 @@
 -- lattice cells. What counts for the fit is what the metrics measure afterwards (the short axis
 -- of the built cluster, scc.geometry.aggregate_metrics), not the nominal size.
 --
---   local shapes = require "aggregates.shapes"
+--   local shapes = require "scc.aggregates.shapes"
 --   local cells = shapes:offsets("TR", 0.02, 0.01)   --> { {0,0,0}, {1,0,0}, {0,1,0} }
 --   shapes:define_shape{ name = "ROD", description = "1 x 1 x 3n rod",
 --                        offsets = function(size, l0) ... return { {i, j, k}, ... } end }
@@ -18,7 +18,7 @@
 -- Offsets are integer lattice steps {i, j, k}; a shape may return nil for a size at which it
 -- does not exist (a triangle needs two cells a side). Every cluster is checked: integers, no
 -- offset twice, one face-connected piece; it is then shifted to start at (0, 0, 0).
-local rng = require "lib.rng"
+local rng = require "scc.rng"
 
 local M = {}
 local Library = {}

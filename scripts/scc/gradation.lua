@@ -92,7 +92,7 @@ end
 -- Candidate DPMP CA: spherical envelopes of diameter D in `sizes` (m). The sieve size is D (the
 -- CA stands for a particle of that size); SI is not controlled by DPMP and not fitted.
 function M.dpmp_candidates(sizes, l0)
-  local dpmp = require "aggregates.dpmp"
+  local dpmp = require "scc.aggregates.dpmp"
   local out = {}
   for _, D in ipairs(sizes) do
     local n = dpmp.ep_count(D, l0)
@@ -261,7 +261,7 @@ function M.fit(def)
   end
   local cands
   if method == "si_dpmp" then
-    local lib = def.library or require "aggregates.shapes"
+    local lib = def.library or require "scc.aggregates.shapes"
     local names = def.shapes or a.shapes or lib:names()
     cands = M.shape_candidates(lib, names, l0, def.max_size or 0.04)
   else

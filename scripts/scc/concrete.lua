@@ -17,7 +17,7 @@
 -- up to `tries` random lattice points; a CA that finds no free place is dropped, and more are
 -- drawn until the target is met. Every EP takes a lattice point no other EP or mortar particle
 -- has. Errors when the fraction cannot be reached.
-local rng = require "lib.rng"
+local rng = require "scc.rng"
 
 local M = {}
 
@@ -73,7 +73,7 @@ function M.place(scene, region, def)
   if math.type(tries) ~= "integer" or tries < 1 then fail("tries: expected an integer >= 1, got " .. tostring(tries)) end
   if def.mortar == nil then fail("mortar: expected a material (name or handle), got nil") end
   if def.aggregate == nil then fail("aggregate: expected a material (name or handle), got nil") end
-  local dpmp = g.method == "dpmp" and require "aggregates.dpmp" or nil
+  local dpmp = g.method == "dpmp" and require "scc.aggregates.dpmp" or nil
 
   local mix, total = {}, 0
   for _, c in ipairs(g.candidates) do
@@ -200,7 +200,7 @@ function M.place(scene, region, def)
   end
   -- what the placed CA amount to (CA dropped or drawn by chance shift them from the fit): the
   -- candidates with the placed counts (DPMP: nominal sizes, SI not measured)
-  local gradation = require "lib.gradation"
+  local gradation = require "scc.gradation"
   local cands, counts, index = {}, {}, {}
   for _, pl in ipairs(placed) do
     local c = pl.ca.cand

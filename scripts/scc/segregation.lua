@@ -117,7 +117,7 @@ function M.deviation(simulated, measured)
   return math.sqrt(s / #simulated)
 end
 
--- The L-box zones A-D of scripts/lib/lbox.lua as boxes: the x ranges of info.options.zones, the
+-- The L-box zones A-D of scripts/scc/lbox.lua as boxes: the x ranges of info.options.zones, the
 -- whole width, from the floor (z = 0; y = 0 in 2D) up.
 function M.lbox_zones(info)
   local o, out = info.options, {}
