@@ -173,11 +173,18 @@ std::vector<double> column_norms2(const Blocks& bl, const Eigen::MatrixXd& B) {
   return out;
 }
 
+// The largest relative residual of the unconverged columns at iterations 0, 1, 2, 4, 8, ...: a
+// failed solve names them, so its message shows whether it stalled, diverged or was only slow.
+using History = std::vector<std::pair<int, double>>;
+
 [[noreturn]] void fail(const std::string& what, const std::string& label, const std::string& why, int iterations,
-                       double residual, double tolerance, long n) {
+                       double residual, double tolerance, long n, const History& history = {}) {
+  std::string h;
+  for (const auto& [it, res] : history) h += (h.empty() ? "" : ", ") + std::to_string(it) + ": " + format_number(res);
   throw SolverError(what + " solve (" + label + "): " + why + " after " + std::to_string(iterations) +
                         " iterations, relative residual " + format_number(residual) + " (tolerance " +
-                        format_number(tolerance) + ", " + std::to_string(n) + " unknowns)",
+                        format_number(tolerance) + ", " + std::to_string(n) + " unknowns" +
+                        (h.empty() ? "" : "; residual at iteration " + h) + ")",
                     iterations, residual);
 }
 
@@ -197,12 +204,18 @@ void solve_group(const CsrView& A, const Eigen::MatrixXd& B, Eigen::MatrixXd& X,
   with_width(k, [&](auto kk) { residual(A, bl, B, cols.data(), x.data(), r.data(), kk, part, rr); });
 
   int iterations = 0;
+  History history;
   // Writes converged columns to X and packs them out; returns whether any column is left.
   auto retire = [&]() {
+    if ((iterations & (iterations - 1)) == 0) {  // 0 and the powers of 2
+      double worst = 0;
+      for (int c = 0; c < k; ++c) worst = std::max(worst, std::sqrt(rr[c] / bb[c]));
+      history.emplace_back(iterations, worst);
+    }
     int keep[kMaxWidth], m = 0;
     for (int c = 0; c < k; ++c) {
       if (!std::isfinite(rr[c]))
-        fail(what, label, "no convergence", iterations, std::sqrt(rr[c] / bb[c]), tolerance, n);
+        fail(what, label, "no convergence", iterations, std::sqrt(rr[c] / bb[c]), tolerance, n, history);
       if (rr[c] < tolerance * tolerance * bb[c]) {
         for (long i = 0; i < n; ++i) X(i, cols[c]) = x[i * k + c];
         out.iterations += iterations;
@@ -247,14 +260,15 @@ void solve_group(const CsrView& A, const Eigen::MatrixXd& B, Eigen::MatrixXd& X,
     if (iterations == max_iterations) {
       double worst = 0;
       for (int c = 0; c < k; ++c) worst = std::max(worst, std::sqrt(rr[c] / bb[c]));
-      fail(what, label, "no convergence", iterations, worst, tolerance, n);
+      if (history.empty() || history.back().first != iterations) history.emplace_back(iterations, worst);
+      fail(what, label, "no convergence", iterations, worst, tolerance, n, history);
     }
     ++iterations;
     with_width(k, [&](auto kk) { spmv_dot(A, bl, p.data(), q.data(), kk, part, pq); });
     for (int c = 0; c < k; ++c) {
       if (!(pq[c] > 0) || !std::isfinite(pq[c]))
         fail(what, label, "breakdown (matrix not positive definite?)", iterations, std::sqrt(rr[c] / bb[c]),
-             tolerance, n);
+             tolerance, n, history);
       alpha[c] = rz[c] / pq[c];
     }
     with_width(k, [&](auto kk) {

@@ -218,7 +218,8 @@ TEST_CASE("non-convergence names the system and the backend") {
       const std::string m = e.what(), head = "viscosity solve (" + (s.kind == "cg" ? std::string("cg") : s.kind) +
                                                  "): no convergence after 2 iterations, relative residual ";
       CHECK(m.rfind(head, 0) == 0);
-      CHECK(m.find("(tolerance 1e-12, 4096 unknowns)") != std::string::npos);
+      CHECK(m.find("(tolerance 1e-12, 4096 unknowns; residual at iteration 0: 1, 1: ") != std::string::npos);
+      CHECK(m.find(", 2: ") != std::string::npos);  // the history of the residual, ending at the last iteration
     }
   }
 }

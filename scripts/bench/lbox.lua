@@ -1,0 +1,41 @@
+-- Benchmark: the paper's L-box (SPMP, concrete No. 1, wall slip, rebar restraint) at a given
+-- spacing: `warm` seconds of flow untimed, then `steps` timed steps; prints the particle counts, the
+-- seconds per step split by stage, the solver iterations per step and the peak memory per particle.
+--   sccflow scripts/bench/lbox.lua [--set spacing=0.01 --set steps=10 --set warm=0 --set threads=2]
+--        [--set set_KEY=VALUE: a scene option, e.g. set_solver_tolerance=1e-6]
+local scc = require "scc"
+local lbox = require "scc.lbox"
+
+local spacing = scc.param("spacing", 0.01)
+local steps = scc.param("steps", 10)
+local warm = scc.param("warm", 0)
+local threads = scc.param("threads", 2)
+local extra = {}
+for k, v in pairs(params or {}) do
+  local key = k:match("^set_(.+)$")
+  if key then extra[key] = v end
+end
+local m = scc.materials.table4("concrete_1")
+m.name, m.density = "concrete_1", 2300
+local opts = { dt_max = 2e-3, threads = threads }
+for k, v in pairs(extra) do opts[k] = v end
+local scene, info = lbox.build(m, { spacing = spacing, wall_slip = { tau_sy = 148, eta_s = 4.36 },
+                                    restraint = { a = 1090, b = 1180, gamma_f = 0.76 }, scene = opts })
+local c = scene:count()
+scene:step()  -- initialisation and the first neighbour build, not timed
+if warm > 0 then scene:run{ t_end = warm, progress = false } end
+local r = scene:run{ t_end = 1e9, max_steps = steps, progress = false }
+local function peak_memory()
+  local f = io.open("/proc/self/status")
+  if not f then return nil end
+  local kb = f:read("a"):match("VmHWM:%s*(%d+)")
+  f:close()
+  return kb and tonumber(kb) * 1024
+end
+local per = function(x) return x / r.steps end
+print(("L-box %g mm: %d fluid, %d boundary particles, %d threads, t = %.3f s after %d timed steps"):format(
+      spacing * 1000, c.fluid, c.boundary, threads, r.time, r.steps))
+print(("s/step %.3f  neigh %.3f  rheo %.3f  visc %.3f  press %.3f  rest %.3f  it_v %.1f  it_p %.1f  builds %d  peak %s B/particle"):format(
+      per(r.wall_time), per(r.t_neighbours), per(r.t_rheology), per(r.t_viscosity), per(r.t_pressure), per(r.t_other),
+      per(r.viscosity_iterations), per(r.pressure_iterations), r.neighbour_builds,
+      peak_memory() and ("%.0f"):format(peak_memory() / (c.fluid + c.boundary)) or "?"))
