@@ -30,7 +30,7 @@ local function one(dt)
   local scene, info = lbox.build(m, { dim = 2, spacing = spacing,
     wall_slip = { tau_sy = 148, eta_s = 4.36 }, restraint = { a = 1090, b = 1180, gamma_f = 0.76 },
     scene = scene_opts })
-  local rows, wall, steps = {}, 0, 0
+  local rows, wall, steps, itv, itp = {}, 0, 0, 0, 0
   for _, t in ipairs(times) do
     local ok, r = pcall(scene.run, scene, { t_end = t, progress = false })
     if not ok then
@@ -38,8 +38,10 @@ local function one(dt)
       break
     end
     wall, steps = wall + r.wall_time, steps + r.steps
+    itv, itp = itv + r.viscosity_iterations, itp + r.pressure_iterations
     local h = lbox.heights(scene, info)
-    rows[#rows + 1] = { t = t, h = h, front = scene:flow_front{ axis = "x", sign = 1 }, steps = steps, wall = wall }
+    rows[#rows + 1] = { t = t, h = h, front = scene:flow_front{ axis = "x", sign = 1 }, steps = steps, wall = wall,
+                         it = ("%5.1f/%4.1f"):format(itv / math.max(steps, 1), itp / math.max(steps, 1)) }
   end
   scene:close()
   return rows
@@ -50,7 +52,7 @@ for k, dt in ipairs(dts) do results[k] = one(dt) end
 local function mm(v) return v == v and ("%6.1f"):format(v * 1000) or "    --" end
 print(("2D L-box, concrete No. 1, l0 = %g mm, courant %g%s"):format(spacing * 1000, courant,
       next(extra) and " (scene options changed)" or ""))
-print("dt_max(ms)  t(s)    h_I   h_II  h_III   h_IV  front  steps  wall(s)  max|dh| vs first (mm)")
+print("dt_max(ms)  t(s)    h_I   h_II  h_III   h_IV  front  steps  wall(s)  max|dh| vs first (mm)  iterations v/p per step")
 for k, dt in ipairs(dts) do
   for j, row in ipairs(results[k]) do
     if row.error then
@@ -65,8 +67,8 @@ for k, dt in ipairs(dts) do
           if a == a and b == b then d = math.max(d, math.abs(a - b)) end
         end
       end
-      print(("%9.2f %5g  %s %s %s %s %s %6d %8.1f  %s"):format(dt * 1000, row.t, mm(row.h[1]), mm(row.h[2]),
-            mm(row.h[3]), mm(row.h[4]), mm(row.front), row.steps, row.wall, mm(d)))
+      print(("%9.2f %5g  %s %s %s %s %s %6d %8.1f  %s  %s"):format(dt * 1000, row.t, mm(row.h[1]), mm(row.h[2]),
+            mm(row.h[3]), mm(row.h[4]), mm(row.front), row.steps, row.wall, mm(d), row.it))
     end
   end
 end

@@ -168,6 +168,7 @@ void Scene::Impl::write_checkpoint(const std::string& path) const {
       io::h5::write_attribute(m, "removed_volume", removed_volume, tmp);
       io::h5::write_attribute(m, "lists_valid", std::int64_t{lists_valid}, tmp);
       io::h5::write_attribute(m, "particles", std::int64_t(p.size()), tmp);
+      io::h5::write_attribute(m, "next_id", std::int64_t{p.next_id}, tmp);
     }
     {
       Handle g = io::h5::create_group(file.get(), "particles", tmp);
@@ -267,9 +268,16 @@ void Scene::Impl::read_checkpoint(const std::string& path) {
   else q.x_list.assign(n, Vec3::Zero());
   q.u_star.assign(n, Vec3::Zero());
   q.r_star.assign(n, Vec3::Zero());
+  // Particles added while the scene ran (ids from the scene's set-up on) need only a material.
+  q.next_id = io::h5::read_int_attribute(m, "next_id", path);
   {
     std::size_t j = 0;
     for (std::size_t i = 0; i < n; ++i) {
+      if (q.id[i] >= p.next_id) {
+        if (q.kind[i] != ParticleKind::fluid || q.material[i] < 0 || q.material[i] >= static_cast<int>(materials.size()))
+          mismatch("particle id " + std::to_string(q.id[i]) + " added during the run has no material of this scene");
+        continue;
+      }
       while (j < p.size() && p.id[j] != q.id[i]) ++j;
       if (j == p.size()) mismatch("particle id " + std::to_string(q.id[i]) + " is not in the scene");
       if (p.kind[j] != q.kind[i] || p.material[j] != q.material[i] || p.wall[j] != q.wall[i] || p.body[j] != q.body[i])

@@ -132,7 +132,10 @@ int Scene::add_rebar_restraint(const RebarRestraintDef& r) {
 }
 
 void Scene::add_fluid(int material, std::span<const Vec3> positions, const Vec3& velocity) {
-  impl_->check_not_initialized("fill");
+  if (impl_->initialized) {
+    impl_->add_fluid_running(material, positions, velocity);
+    return;
+  }
   if (material < 0 || material >= static_cast<int>(impl_->materials.size()))
     throw ConfigError(expected("fill: material id", "an existing material", material));
   if (!velocity.allFinite()) throw ConfigError("fill: velocity: expected finite numbers");
@@ -149,6 +152,64 @@ void Scene::add_fluid(int material, std::span<const Vec3> positions, const Vec3&
     p.material[i] = material;
     p.density[i] = impl_->materials[material].density;
   }
+}
+
+// Fluid added to a scene that has started (between runs, or by an inlet): the checks of a fill
+// (finite, inside the formwork, no particle closer than 0.5 l0, the new ones included), then the
+// particles are appended with the law's viscosity at rest; the neighbour lists are rebuilt.
+void Scene::Impl::add_fluid_running(int material, std::span<const Vec3> positions, const Vec3& velocity) {
+  // A script continued from a checkpoint passes again through the additions made before the run
+  // the checkpoint was written in: they are in the restored state already.
+  if (replaying()) return;
+  if (material < 0 || material >= static_cast<int>(materials.size()))
+    throw ConfigError(expected("add fluid: material id", "an existing material", material));
+  if (!velocity.allFinite()) throw ConfigError("add fluid: velocity: expected finite numbers");
+  if (positions.empty()) return;
+  std::vector<Vec3> x(positions.begin(), positions.end());
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    if (!x[k].allFinite()) throw ConfigError("add fluid: particle " + std::to_string(k) + " has a non-finite position");
+    if (def.dim == 2) x[k].z() = 0;
+    domain.wrap(x[k]);
+    bool below = false;
+    if (const int a = outside_bounds(x[k], 0.0, below); a >= 0)
+      throw ConfigError("add fluid: particle at " + format_vec(x[k]) + " lies outside the formwork (" + "xyz"[a] +
+                        " beyond the boundary particles)");
+  }
+  // Overlap: the new particles against every active particle and against each other.
+  const std::size_t n0 = p.size();
+  std::vector<Vec3> all(p.position.begin(), p.position.end());
+  all.insert(all.end(), x.begin(), x.end());
+  std::vector<std::uint8_t> query(all.size(), 0), target(all.size(), 1);
+  for (std::size_t i = 0; i < n0; ++i) target[i] = p.active[i];
+  for (std::size_t k = 0; k < x.size(); ++k) query[n0 + k] = 1;
+  mps::NeighbourList close;
+  close.build(all, query, target, 0.5 * def.spacing - 1e-9, domain);
+  for (std::size_t k = 0; k < x.size(); ++k)
+    if (!close.of(n0 + k).empty()) {
+      const auto j = close.of(n0 + k)[0];
+      throw ConfigError("add fluid: particle at " + format_vec(x[k]) + " overlaps " +
+                        (j >= static_cast<std::int32_t>(n0) ? std::string("another new particle")
+                         : p.kind[j] == ParticleKind::fluid ? std::string("fluid particle")
+                                                            : "wall '" + walls[p.wall[j]].def.name + "' particle") +
+                        " at " + format_vec(all[j]) + " (closer than 0.5 l0)");
+    }
+  const std::size_t first = p.append(x.size());
+  const auto rest = rheology::evaluate(materials[material].law, rheology::PointState{});
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const std::size_t i = first + k;
+    p.position[i] = x[k];
+    p.velocity[i] = velocity;
+    if (def.dim == 2) p.velocity[i].z() = 0;
+    p.kind[i] = ParticleKind::fluid;
+    p.material[i] = material;
+    p.density[i] = materials[material].density;
+    p.viscosity[i] = rest.viscosity;
+    p.preyield_viscosity[i] = rest.preyield_viscosity;
+    p.branch[i] = static_cast<std::int8_t>(rest.branch);
+    p.active[i] = 1;
+  }
+  fluid_count += static_cast<long>(x.size());
+  lists_valid = false;
 }
 
 void Scene::initialize() {

@@ -126,6 +126,10 @@ struct Scene::Impl : State {
   std::vector<std::int32_t> escaped;    // fluid that went over the top of the formwork this step
 
   void check_not_initialized(const char* what) const;
+  void add_fluid_running(int material, std::span<const Vec3> positions, const Vec3& velocity);
+  // True while a script continued from a checkpoint has not yet reached the run the checkpoint
+  // was written in (or after): a change it makes to the scene is in the restored state already.
+  bool replaying() const { return restored && run_calls < run.begun; }
   // The nearest first-layer particle within 1.5 l0 of fluid particle i whose wall passes `accept`,
   // or -1 (the wall a particle touches, for the slip stress and the surface guard).
   template <class Accept>
