@@ -14,6 +14,9 @@ local t_end = scc.param("t_end", 30)              -- s, upper bound; the run sto
 local rest_speed = scc.param("rest_speed", 1e-3)  -- m/s
 local rest_window = scc.param("rest_window", 2)   -- s
 local out = scc.param("output", scc.output_dir("lbox_spmp_" .. series .. ".h5"))
+-- A checkpoint to continue from (sccflow ... --restart FILE), every checkpoint_every s of flow.
+local checkpoint = scc.param("checkpoint", "")
+local checkpoint_every = scc.param("checkpoint_every", 1.0)   -- s
 
 -- Table 4 (VGM, slip, restraint) and Table 2 (density) of the series.
 local row = series == 1 and "concrete_1" or "concrete_2"
@@ -55,6 +58,7 @@ local result = scene:run{
   t_end = t_end, stop = "steady", steady_rate = rest_speed, steady_window = rest_window,
   steady_after = info.options.gate_time, steady_columns = "h_I,h_II,h_III,h_IV,front",
   output = out, every = 0.25, case_name = "lbox_spmp_" .. series,
+  checkpoint = checkpoint ~= "" and { file = checkpoint, every = checkpoint_every } or nil,
   probes = { every = 0.1, csv = scc.output_dir("lbox_spmp_" .. series .. "_heights.csv"),
              columns = {
                { "h_I", function(s) return heights(s)[1] end },
