@@ -12,9 +12,10 @@ doctest_discover_tests(scc_unit PROPERTIES LABELS unit)
 
 # Lua script tests: run by the stock interpreter with the freshly built module on its cpath.
 find_program(LUA_INTERPRETER NAMES lua5.4 REQUIRED)
+# (the semicolons of a Lua path are escaped: unescaped, CMake would split the value into list items)
 set(SCC_LUA_ENV
-    "LUA_CPATH=${PROJECT_BINARY_DIR}/?.so;;"
-    "LUA_PATH=${PROJECT_SOURCE_DIR}/scripts/?.lua;${PROJECT_SOURCE_DIR}/scripts/?/init.lua;;"
+    "LUA_CPATH=${PROJECT_BINARY_DIR}/?.so\\;\\;"
+    "LUA_PATH=${PROJECT_SOURCE_DIR}/scripts/?.lua\\;${PROJECT_SOURCE_DIR}/scripts/?/init.lua\\;${CMAKE_CURRENT_SOURCE_DIR}/lua/?.lua\\;\\;"
     "SCC_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
     "SCC_BINARY_DIR=${PROJECT_BINARY_DIR}")
 file(GLOB SCC_LUA_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lua/test_*.lua)

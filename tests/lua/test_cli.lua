@@ -1,27 +1,11 @@
 -- The sccflow program: --set into params / scc.param, --max-steps, --out, exit codes and messages.
-local bindir = os.getenv("SCC_BINARY_DIR")
-assert(bindir, "SCC_BINARY_DIR must name the build directory (tests/CMakeLists.txt sets it)")
-local sccflow = bindir .. "/sccflow"
+local util = require "testutil"
+local sccflow = util.sccflow()
+local write, read = util.write, util.read
 
 local tmp = os.tmpname()
-local function write(path, text)
-  local f = assert(io.open(path, "w"))
-  f:write(text)
-  f:close()
-end
-local function read(path)
-  local f = io.open(path, "r")
-  if not f then return nil end
-  local s = f:read("a")
-  f:close()
-  return s
-end
 -- runs sccflow with the given argument string; returns exit code, stdout, stderr
-local function run(args)
-  local ok, how, code = os.execute(("%q %s >%q 2>%q"):format(sccflow, args, tmp .. ".out", tmp .. ".err"))
-  assert(how == "exit", "sccflow did not exit normally")
-  return code, read(tmp .. ".out"), read(tmp .. ".err")
-end
+local function run(args) return util.run(("%q %s"):format(sccflow, args), tmp) end
 
 -- --help
 local code, out = run("--help")

@@ -10,17 +10,9 @@ local tool = srcdir .. "/scripts/tools/doc_examples.lua"
 local tmp = os.tmpname()
 os.remove(tmp)  -- only its name is used, as a prefix
 
-local function write(path, text)
-  local f = assert(io.open(path, "w"))
-  f:write(text)
-  f:close()
-end
-local function read(path)
-  local f = io.open(path, "r")
-  local s = f and f:read("a") or ""
-  if f then f:close() end
-  return s
-end
+local util = require "testutil"
+local write = util.write
+local function read(path) return util.read(path) or "" end
 local function run(md)
   local ok, how, code = os.execute(("%q %q --quiet --max-steps 2 --out %q --set files=%q >%q 2>%q")
     :format(bindir .. "/sccflow", tool, tmp .. "_out", md, tmp .. ".out", tmp .. ".err"))

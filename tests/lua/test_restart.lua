@@ -2,29 +2,13 @@
 -- A case stopped by an error in its second run (as a kill would stop it) and continued from its
 -- checkpoint ends with the probe CSV and final state of the case that ran through; bad
 -- checkpoint tables and a missing checkpoint file give clear errors.
-local bindir = os.getenv("SCC_BINARY_DIR")
-assert(bindir, "SCC_BINARY_DIR must name the build directory (tests/CMakeLists.txt sets it)")
-local sccflow = bindir .. "/sccflow"
 local scc = require "scc"
+local util = require "testutil"
+local sccflow = util.sccflow()
+local write, read = util.write, util.read
 
 local tmp = os.tmpname()
-local function write(path, text)
-  local f = assert(io.open(path, "w"))
-  f:write(text)
-  f:close()
-end
-local function read(path)
-  local f = io.open(path, "r")
-  if not f then return nil end
-  local s = f:read("a")
-  f:close()
-  return s
-end
-local function run(args)
-  local _, how, code = os.execute(("%q %s >%q 2>%q"):format(sccflow, args, tmp .. ".out", tmp .. ".err"))
-  assert(how == "exit", "sccflow did not exit normally")
-  return code, read(tmp .. ".out"), read(tmp .. ".err")
-end
+local function run(args) return util.run(("%q %s"):format(sccflow, args), tmp) end
 
 -- A two-stage case: a 2D Bingham column collapses; the second run's probes go to a CSV, its
 -- final fields to a text file; params.fail_at makes the second run fail after that time.
