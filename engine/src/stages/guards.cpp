@@ -62,17 +62,37 @@ int Scene::Impl::collision_guard(double dt, std::vector<Vec3>& pos, std::vector<
 
 // Fluid that came closer than 0.3 l0 to a fixed wall surface (through a gap between wall particles) is
 // put back there and loses the velocity component into the wall. The wall surface lies l0/2 in
-// front of the first-layer particles, along their normals.
+// front of the first-layer particles, along their normals. The wall particle that decides is the
+// nearest one whose patch of surface (the l0 x l0 square it stands for) the particle lies over or
+// under: its offset across the normal is at most l0/2 per axis, at most 0.5 sqrt(dim - 1) l0 in
+// all. At an edge or corner the nearest particle of the other face would otherwise "see" a particle
+// that is only beside its face as far behind it, and throw it through the corner (seen at the
+// L-box passage: fluid just under the wall above the gate put back into the vertical room by up to
+// 1.2 l0).
 int Scene::Impl::surface_guard() {
   const double l0 = def.spacing;
   const double h_min = 0.3 * l0;
+  const double patch2 = 0.25 * (def.dim - 1) * l0 * l0 * (1 + 1e-9);
   const long n = static_cast<long>(p.size());
   int count = 0;
 #pragma omp parallel for schedule(static) reduction(+ : count)
   for (long i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
-    // Moving walls are left out: the edge of a lifting gate pushed fluid into the floor.
-    const std::int32_t jw = nearest_wall(i, [](const WallState& w) { return w.def.surface_guard && !w.motion; });
+    std::int32_t jw = -1;
+    double best = 1.5 * l0;
+    for (auto j : nbr.of(i)) {
+      if (p.kind[j] != ParticleKind::wall) continue;
+      const WallState& w = walls[p.wall[j]];
+      // Moving walls are left out: the edge of a lifting gate pushed fluid into the floor.
+      if (!w.def.surface_guard || w.motion) continue;
+      const Vec3 d = domain.delta(p.position[j], p.position[i]);
+      const double dist = d.norm();
+      if (dist >= best) continue;
+      const Vec3 across = d - d.dot(p.normal[j]) * p.normal[j];
+      if (across.squaredNorm() > patch2) continue;  // beside this particle's patch, not over it
+      best = dist;
+      jw = j;
+    }
     if (jw < 0) continue;
     const Vec3& nrm = p.normal[jw];
     const double h = domain.delta(p.position[jw], p.position[i]).dot(nrm) - 0.5 * l0;
