@@ -46,6 +46,8 @@ assert(code == 1 and err:find("stopped at", 1, true), "the cut run should fail i
 assert(read(cut .. "/final.txt") == nil)
 code, _, err = run(("%q --quiet --set dir=%s --restart %s/case.ckpt.h5"):format(case, cut, cut))
 assert(code == 0, err)
+-- fail_at was set in the run that wrote the checkpoint and is not now: allowed, and said
+assert(err:find("note: restart: the case's parameters differ", 1, true) and err:find("fail_at=0.065", 1, true), err)
 local a, b = read(ref .. "/final.txt"), read(cut .. "/final.txt")
 assert(b:find("restarted true", 1, true), b)
 assert(a:gsub("restarted %a+", "") == b:gsub("restarted %a+", ""), "final state after the restart differs")

@@ -11,7 +11,8 @@
 //                them, so they hold the same pairs in the same order as in the run that wrote it)
 //   /walls/NNNNN attributes name; datasets members, displacement, velocity
 //   /bodies/NNNNN datasets members, local, mass, centre, orientation (w x y z), velocity, omega
-//   /run         the run in progress (RunState: schedule, totals, probe rows)
+//   /run         the run in progress (RunState: schedule, totals, probe rows, the case's
+//                parameters as "name=value" lines)
 //   /finished/NNNNN the reports of the runs that ended
 // The definition (materials, wall geometry and motion laws, restraints) is not in it: the case
 // script builds the scene again, and read_checkpoint checks that it is the same scene.
@@ -215,6 +216,9 @@ void Scene::Impl::write_checkpoint(const std::string& path) const {
       io::h5::write_attribute(r, "last_probe", run.last_probe, tmp);
       io::h5::write_attribute(r, "next_checkpoint", run.next_checkpoint, tmp);
       io::h5::write_attribute(r, "wall_before", run.wall_before, tmp);
+      std::string params;
+      for (const auto& [k, v] : run.parameters) params += k + "=" + v + "\n";
+      io::h5::write_attribute(r, "parameters", params, tmp);
       Handle t = io::h5::create_group(r, "totals", tmp);
       RunReport totals = run.totals;
       totals.probe_rows = run.probe_rows;
@@ -336,6 +340,17 @@ void Scene::Impl::read_checkpoint(const std::string& path) {
   run.last_probe = io::h5::read_double_attribute(r, "last_probe", path);
   run.next_checkpoint = io::h5::read_double_attribute(r, "next_checkpoint", path);
   run.wall_before = io::h5::read_double_attribute(r, "wall_before", path);
+  {
+    const std::string params = io::h5::read_string_attribute(r, "parameters", path);
+    for (std::size_t a = 0; a < params.size();) {
+      std::size_t b = params.find('\n', a);
+      if (b == std::string::npos) b = params.size();
+      const std::string kv = params.substr(a, b - a);
+      const std::size_t eq = kv.find('=');
+      if (eq != std::string::npos) run.parameters.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+      a = b + 1;
+    }
+  }
   {
     Handle t = io::h5::open_group(r, "totals", path);
     get_report(t.get(), run.totals, path);

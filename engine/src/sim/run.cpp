@@ -139,6 +139,18 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step, const ProbeSp
     throw ConfigError("restart: the script's scene:run calls do not match the checkpoint's (call " +
                       std::to_string(call + 1) + ", the checkpoint holds " + std::to_string(s.run.begun) + ")");
   RunState& R = s.run;
+  if (resume && R.parameters != d.parameters) {
+    // Allowed (a run continued with a smaller dt_max after a fault, say), but said.
+    auto text = [](const std::vector<std::pair<std::string, std::string>>& ps) {
+      std::string t;
+      for (const auto& [k, v] : ps) t += (t.empty() ? "" : " ") + k + "=" + v;
+      return t.empty() ? std::string("none") : t;
+    };
+    if (s.progress_line_open) std::fputc('\n', stderr);
+    s.progress_line_open = false;
+    std::fprintf(stderr, "note: restart: the case's parameters differ from those of the run that wrote the checkpoint "
+                 "(then: %s; now: %s)\n", text(R.parameters).c_str(), text(d.parameters).c_str());
+  }
   const double wall0 = omp_get_wtime();
   s.retries_override = d.on_fault == "stop" ? 0 : -1;
   if (!resume) {
@@ -149,6 +161,7 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step, const ProbeSp
     R.next_frame = s.clock.time + d.output_every;
     R.next_checkpoint = d.checkpoint_every > 0 ? s.clock.time + d.checkpoint_every : HUGE_VAL;
   }
+  R.parameters = d.parameters;
   R.in_progress = true;
   RunReport& rep = R.totals;
   rep.restarted = resume;

@@ -62,6 +62,7 @@ struct RunState {
   double next_checkpoint = std::numeric_limits<double>::infinity();  // s, simulated
   double wall_before = 0;  // s of wall time spent in the run before it was continued
   RunReport totals;        // counters of the run so far
+  std::vector<std::pair<std::string, std::string>> parameters;  // the case's parameters (--set)
 };
 
 // The state of a simulation: everything the next step reads and a checkpoint holds. The scene's
