@@ -13,6 +13,11 @@ namespace scc::geometry {
 namespace {
 
 constexpr double kTol = 1e-9;  // m, the slack of every distance test
+// Most lattice points one sampling box may hold (walls, fill, solids): 2e7 points are 480 MB of
+// positions and some 10 GB of engine fields, far beyond a case of the paper (~1e5 particles). A box
+// of more points is nearly always a unit error (lengths in mm with a spacing in m) or a spacing
+// far too small, which would otherwise take minutes and all memory before failing.
+constexpr double kMaxLatticePoints = 2e7;
 
 void check_lattice(const Lattice& lat) {
   if (lat.dim != 2 && lat.dim != 3) throw ConfigError(expected("lattice.dim", "2 or 3", lat.dim));
@@ -133,7 +138,13 @@ std::vector<Vec3> lattice_points(const Lattice& lat, const Aabb& box) {
   }
   double count = 1;
   for (int k = 0; k < 3; ++k) count *= std::max<long>(0, hi[k] - lo[k] + 1);
-  if (count > 2e8) throw ConfigError(expected("lattice: points in the sampled box", "<= 2e8", count));
+  if (count > kMaxLatticePoints) {
+    const Vec3 size = box.hi - box.lo;
+    throw ConfigError("lattice: the sampled box " + format_vec(box.lo) + "-" + format_vec(box.hi) + " m (size " +
+                      format_vec(size) + " m) holds " + format_number(count) + " points of spacing " +
+                      format_number(h) + " m, more than " + format_number(kMaxLatticePoints) +
+                      "; are the lengths and the spacing in metres?");
+  }
   std::vector<Vec3> pts;
   pts.reserve(static_cast<std::size_t>(count));
   for (long k = lo[2]; k <= hi[2]; ++k)

@@ -6,9 +6,13 @@
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Polygon_mesh_processing/IO/polygon_mesh_io.h>
+#include <CGAL/boost/graph/IO/polygon_mesh_io.h>
+#include <CGAL/IO/polygon_soup_io.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
@@ -35,6 +39,7 @@ using Side = CGAL::Side_of_triangle_mesh<Mesh, Kernel>;
 namespace PMP = CGAL::Polygon_mesh_processing;
 
 constexpr int kFacets = 64;  // facets around a cylinder or frustum mesh
+constexpr double kMaxCoordinate = 1e9;  // m: beyond this a mesh file's vertex is junk (volumes overflow)
 
 Point to_point(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 Vec3 to_vec(const Point& p) { return {p.x(), p.y(), p.z()}; }
@@ -284,18 +289,57 @@ Solid Solid::frustum(const Vec3& a, const Vec3& b, double radius_a, double radiu
   return Solid(make_frustum(a, b, radius_a, radius_b, "frustum " + fmt(a) + "-" + fmt(b) + " r " + r));
 }
 
+namespace {
+
+// The file as a polygon soup, checked before CGAL touches it: its repair and orientation steps
+// index the points without bounds checks, and NaN coordinates trap in its exact predicates.
+// Throws IoError (unreadable) or ConfigError naming the file and the first bad element.
+void read_soup(const std::string& path, std::vector<Point>& points, std::vector<std::vector<std::size_t>>& faces) {
+  bool ok = false;
+  try {
+    ok = CGAL::IO::read_polygon_soup(path, points, faces);
+  } catch (const std::exception&) {
+    ok = false;
+  }
+  if (!ok) throw IoError("mesh: cannot read a polygon mesh (OFF, OBJ, STL or PLY) from", path);
+  if (faces.empty()) throw ConfigError("mesh: " + path + ": expected a closed surface, got no faces");
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Vec3 v = to_vec(points[i]);
+    if (!v.allFinite() || v.cwiseAbs().maxCoeff() > kMaxCoordinate)
+      throw ConfigError("mesh: " + path + ": vertex " + std::to_string(i + 1) +
+                        ": expected finite coordinates within 1e9 m, got " + fmt(v));
+  }
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    if (faces[f].size() < 3)
+      throw ConfigError("mesh: " + path + ": face " + std::to_string(f + 1) + ": expected at least 3 vertices, got " +
+                        std::to_string(faces[f].size()));
+    for (std::size_t v : faces[f])
+      if (v >= points.size())
+        throw ConfigError("mesh: " + path + ": face " + std::to_string(f + 1) + ": vertex index out of range (" +
+                          std::to_string(points.size()) + " vertices)");
+  }
+}
+
+}  // namespace
+
 Solid Solid::mesh(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw IoError("mesh: cannot open file", path);
   auto impl = std::make_shared<Impl>();
   impl->kind = Impl::Kind::mesh;
   Mesh& m = impl->mesh;
-  bool ok = false;
-  try {
-    ok = PMP::IO::read_polygon_mesh(path, m);
-  } catch (const std::exception&) {
-    ok = false;
+  {
+    std::vector<Point> points;
+    std::vector<std::vector<std::size_t>> faces;
+    read_soup(path, points, faces);
+    // Merges duplicated vertices (STL stores each triangle's own), drops degenerate and duplicated faces.
+    PMP::repair_polygon_soup(points, faces);
+    if (faces.empty()) throw ConfigError("mesh: " + path + ": expected a closed surface, got only degenerate faces");
+    const bool manifold = PMP::orient_polygon_soup(points, faces);
+    if (!manifold || !PMP::is_polygon_soup_a_polygon_mesh(faces))
+      throw ConfigError("mesh: " + path +
+                        ": expected a closed manifold surface, got edges or vertices shared by more than one sheet");
+    PMP::polygon_soup_to_polygon_mesh(points, faces, m);
   }
-  if (!ok) throw IoError("mesh: cannot read a polygon mesh (OFF, OBJ, STL or PLY) from", path);
   if (m.number_of_faces() == 0) throw ConfigError("mesh: " + path + ": expected a closed surface, got no faces");
   if (!CGAL::is_closed(m)) {
     std::size_t border = 0;
@@ -309,6 +353,10 @@ Solid Solid::mesh(const std::string& path) {
   if (!PMP::is_outward_oriented(m)) PMP::reverse_face_orientations(m);
   impl->vol = std::abs(PMP::volume(m));
   impl->box_bounds = mesh_bounds(m);
+  if (!std::isfinite(impl->vol) || !impl->box_bounds.lo.allFinite() || !impl->box_bounds.hi.allFinite())
+    throw ConfigError("mesh: " + path + ": expected coordinates of a finite size, got a volume of " +
+                      format_number(impl->vol) + " m^3");
+  if (!(impl->vol > 0)) throw ConfigError("mesh: " + path + ": expected a surface that encloses a volume, got 0 m^3");
   build_tree(*impl);
   impl->description = "mesh " + std::filesystem::path(path).filename().string() + " (" +
                       std::to_string(m.number_of_faces()) + " triangles)";

@@ -89,7 +89,7 @@ end
 if opt.meshes == "yes" or opt.meshes == "only" then
   for k, m in ipairs(mesh_list) do
     jobs[#jobs + 1] = { name = ("mesh_%02d"):format(k), text = meshes.script(m.file), note = "mesh " .. m.name,
-                        mesh_valid = m.valid }
+                        mesh = true, mesh_valid = m.valid }
   end
 end
 
@@ -171,7 +171,7 @@ local count = { ran = 0, error = 0, FAILED = 0 }
 local mcount = { ran = 0, error = 0, FAILED = 0 }
 local by_function, reasons = {}, {}
 for _, r in ipairs(results) do
-  local c = r.job.mesh_valid ~= nil and mcount or count
+  local c = r.job.mesh and mcount or count
   c[r.class] = c[r.class] + 1
   if r.class == "error" then
     local fn = r.why:match("^([%w_%.:]+): ") or (r.why:match("^attempt to") and "(Lua: attempt to ...)") or "(other)"

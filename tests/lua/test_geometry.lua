@@ -71,6 +71,23 @@ expect_err("scc.geometry.cylinder: b: expected a point other than a", g.cylinder
 expect_err("scc.geometry.frustum: radius_a: expected >= 0, got -0.1", g.frustum, {a = {0, 0, 0}, b = {0, 0, 1}, radius_a = -0.1, radius_b = 1})
 expect_err("scc.geometry.mesh: file: expected a file name (string), got nil", g.mesh, {})
 expect_err("scc.geometry.mesh: mesh: cannot open file: /nonexistent.off", g.mesh, {file = "/nonexistent.off"})
+-- malformed meshes (tests/fuzz/meshes.lua has them all): clear errors, no crash
+do
+  local function mesh_file(ext, text)
+    local p = os.tmpname() .. ext
+    local f = assert(io.open(p, "wb")); f:write(text); f:close()
+    return p
+  end
+  local cube_v = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+  local p1 = mesh_file(".obj", cube_v .. "f 0 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n")
+  expect_err("vertex index out of range (8 vertices)", g.mesh, {file = p1})  -- was a segfault (index 0)
+  local tri = string.pack("<fff", 0, 0, 0) .. string.pack("<fffffffff", 0 / 0, 0, 0, 1, 0, 0, 0, 1, 0) .. string.pack("<I2", 0)
+  local p2 = mesh_file(".stl", ("x"):rep(80) .. string.pack("<I4", 1) .. tri)
+  expect_err("vertex 1: expected finite coordinates within 1e9 m", g.mesh, {file = p2})  -- was SIGFPE (NaN)
+  local p3 = mesh_file(".off", "OFF\n4 4 0\n0 0 0\n1e300 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n")
+  expect_err("vertex 2: expected finite coordinates within 1e9 m, got [1e+300,0,0]", g.mesh, {file = p3})
+  for _, p in ipairs{p1, p2, p3} do os.remove(p) end
+end
 expect_err("scc.geometry.lbox: h_room: expected in (0, vertical_height", g.lbox, {h_room = 0.7})
 expect_err("scc.geometry.lbox: dim: expected in [2, 3], got 4", g.lbox, {dim = 4})
 expect_err("scc.geometry.lbox: spacing: expected > 0, got 0", g.lbox, {spacing = 0})

@@ -29,6 +29,8 @@ fails(function() scc.scene{ periodic = { w = { 0, 1 } } } end, "scc.scene: perio
 -- checked by the engine (ConfigError), reported with the function name
 fails(function() scc.scene{ re_density = 9 } end, "scc.scene: re_density: expected")
 fails(function() scc.scene{ dt_min = 1, dt_max = 0.1 } end, "scc.scene: dt_min: expected <= dt_max")
+-- found by tests/fuzz: 1e5 threads crashed in OpenMP, 1e10 gave std::bad_alloc
+fails(function() scc.scene{ threads = 100000 } end, "scc.scene: threads: expected in [0, 512], got 100000")
 
 local scene = scc.scene{ dim = 2, spacing = 0.01 }
 
@@ -71,6 +73,9 @@ fails(function() scene:solid_wall("gate") end, 'scene:solid_wall: solid: expecte
 fails(function() scene:moving_wall("gate", function(t) return 0, 0 end) end,
       "scene:moving_wall: wall: expected a wall defined with scene:walls, solid_wall or rebars, got 'gate'")
 fails(function() scene:fill(nil, water) end, "scene:fill: region: expected a solid (scc.geometry), got nil")
+-- found by tests/fuzz: lengths in mm with a spacing in m took minutes and all memory (2e8 points)
+fails(function() scene:lattice_points(scc.geometry.box{ min = { 0, 0 }, max = { 200, 100 } }) end,
+      "scene:lattice_points: lattice: the sampled box (0, 0, -0.5)-(200, 100, 0.5) m (size (200, 100, 1) m) holds 2e+08 points of spacing 0.01 m, more than 2e+07; are the lengths and the spacing in metres?")
 
 -- run definition
 scene:add_particles(water, { 0.0, 0.0, 0.01, 0.0, 0.0, 0.01, 0.01, 0.01 })

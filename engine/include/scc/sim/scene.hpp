@@ -55,7 +55,7 @@ namespace scc {
   X(int, solver_max_iterations, 5000, "-", above(0), "iteration limit of cg")                                     \
   X(Vec3, body_force, Vec3::Zero(), "m/s^2", finite(), "extra acceleration (a pressure-gradient stand-in for channel flows)") \
   X(double, max_speed, 100.0, "m/s", positive(), "a particle faster than this stops the run (NumericalError)")   \
-  X(int, threads, 0, "-", at_least(0), "OpenMP threads, 0 = the OpenMP default (all cores; docs/benchmarks.md)")
+  X(int, threads, 0, "-", closed(0, 512), "OpenMP threads, 0 = the OpenMP default (all cores; docs/benchmarks.md)")
 
 inline constexpr ParamAlias kSceneAliases[] = {{"tolerance", "solver_tolerance"},
                                                {"max_iterations", "solver_max_iterations"}};

@@ -94,6 +94,7 @@ Lbox lbox(const LboxDef& def);  // ConfigError on a bad field
 
 // Lattice points inside the box [lo, hi] in a deterministic order (x fastest, then y, then z);
 // in 2D only the z = 0 plane. Exposed for tests and for callers that sample their own shapes.
+// A box of more than 2e7 points is a ConfigError (a unit error, or a spacing far too small).
 std::vector<Vec3> lattice_points(const Lattice& lat, const Aabb& box);
 
 }  // namespace scc::geometry
