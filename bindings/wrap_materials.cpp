@@ -267,7 +267,7 @@ void read_material(lua_State* L, int idx, const char* fname, MaterialDef& out) {
   if (!lua_istable(L, idx)) type_error(L, fname, "definition", "a table {name =, density =, model =, ...}", idx);
   out.name = need_string(L, idx, fname, "name");
   if (out.name.empty()) field_error(L, fname, "name", "a non-empty string", "\"\"");
-  out.density = get_number(L, idx, fname, "density", out.density, Range::positive());
+  out.density = get_number(L, idx, fname, "density", out.density, Range::closed(0.01, 1e5));
   // The model name is read into a fixed buffer: the choice drives the rest.
   char model[16] = "newtonian";
   if (lua_getfield(L, idx, "model") != LUA_TNIL) {

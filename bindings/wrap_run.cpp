@@ -154,9 +154,13 @@ int read_probes(lua_State* L, int p, const char* fname, RunArgs& a) {
   return cols;
 }
 
-void ensure_parent_dir(const std::string& path) {
+// Creates the directory of an output file; IoError (not the std::filesystem text) if it cannot.
+void ensure_parent_dir(const std::string& path, const char* what) {
   std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  if (!parent.empty()) std::filesystem::create_directories(parent);
+  if (parent.empty()) return;
+  std::error_code ec;
+  std::filesystem::create_directories(parent, ec);
+  if (ec) throw IoError(std::string(what) + ": cannot create the directory '" + parent.string() + "' (" + ec.message() + ") for", path);
 }
 
 // scene:run{ t_end =, stop =, ..., on_step = fn, probes = {...} } -> result table
@@ -217,10 +221,10 @@ int scene_run(lua_State* L) {
   protect(L, fname, [&] {
     check_parameters(d);  // before any file or directory is made (Scene::run checks them too)
     BusyGuard guard(box);
-    if (!d.output.empty()) ensure_parent_dir(d.output);
-    if (!d.checkpoint_file.empty()) ensure_parent_dir(d.checkpoint_file);
+    if (!d.output.empty()) ensure_parent_dir(d.output, "output");
+    if (!d.checkpoint_file.empty()) ensure_parent_dir(d.checkpoint_file, "checkpoint");
     if (cols) {
-      if (!a.probes.csv.empty()) ensure_parent_dir(a.probes.csv);
+      if (!a.probes.csv.empty()) ensure_parent_dir(a.probes.csv, "probes.csv");
       a.probes.sample = [&] {
         std::vector<double> row = sample_probes(L, a, cols);
         box.L = L;

@@ -1,4 +1,4 @@
-# ctest labels: unit, lua, case, slow.
+# ctest labels: unit, lua, case, slow, fuzz.
 find_package(doctest REQUIRED)
 include(${doctest_DIR}/doctest.cmake)
 
@@ -57,3 +57,16 @@ else()
            --check ${PROJECT_SOURCE_DIR}/docs/scripting.md)
 endif()
 set_tests_properties(docs.parameters PROPERTIES LABELS "lua;docs" ENVIRONMENT "${SCC_LUA_ENV}")
+
+# The scripting fuzzer (tests/fuzz/fuzz.lua, docs/reliability.md): a fixed subset, cases 1-100 of
+# seed 1 in two halves (they run in parallel under ctest -j2), and the malformed meshes. Every case
+# must run or end with one clear "sccflow: error:" line. The driver only starts sccflow, so the
+# stock interpreter runs it in a sanitized build too. The full set: scripts/tools/fuzz.sh.
+set(SCC_FUZZ ${LUA_INTERPRETER} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz.lua --sccflow $<TARGET_FILE:sccflow> --seed 1 --jobs 1)
+if(SCC_SANITIZE)
+  list(APPEND SCC_FUZZ --timeout 120)
+endif()
+add_test(NAME fuzz.scripts_a COMMAND ${SCC_FUZZ} --first 1 --count 50 --meshes no --dir ${CMAKE_CURRENT_BINARY_DIR}/fuzz_a)
+add_test(NAME fuzz.scripts_b COMMAND ${SCC_FUZZ} --first 51 --count 50 --meshes no --dir ${CMAKE_CURRENT_BINARY_DIR}/fuzz_b)
+add_test(NAME fuzz.meshes COMMAND ${SCC_FUZZ} --meshes only --dir ${CMAKE_CURRENT_BINARY_DIR}/fuzz_meshes)
+set_tests_properties(fuzz.scripts_a fuzz.scripts_b fuzz.meshes PROPERTIES LABELS fuzz)

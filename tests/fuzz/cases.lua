@@ -140,7 +140,7 @@ local function base_scene(r)
   for _, e in ipairs(extras) do
     if r.chance(0.15) then sf[#sf + 1] = e end
   end
-  if r.chance(0.08) then sf[#sf + 1] = F("periodic", T{ F("x", "{0, 0.16}", "vec") }, "tbl") end
+  if r.chance(0.08) then sf[#sf + 1] = F("periodic", T{ F("x", "{-0.12, 0.28}", "vec") }, "tbl") end
   add{ lhs = "scene", head = "scc.scene", args = { T(sf) }, tag = "scene" }
   add{ lhs = "m1", head = "scene:material", args = { material_fields(r, "m1", "2300") }, tag = "material" }
   local with_ca = r.chance(0.4)
@@ -151,11 +151,12 @@ local function base_scene(r)
   local tanks = {
     { head = "g.open_box", args = { T{ F("min", V("0", "0", "0"), "vec"), F("max", V("0.16", "0.16", "0.16"), "vec") } } },
     { head = "g.box", args = { T{ F("min", V("0", "0", "0"), "vec"), F("max", V("0.16", "0.16", "0.16"), "vec") } } },
-    { head = "g.formwork", args = { T{ F("cavity", "g.box{ min = " .. V("0", "0", "0") .. ", max = " .. V("0.16", "0.16", "0.16") .. " }", "solid"),
-                                       F("obstacles", "g.cylinder{ a = " .. V("0.12", "0.04", "0") .. ", b = " .. V("0.12", "0.04", "0.16")
-                                         .. ", radius = 0.01 }", "solid") } } },
   }
-  if dim == 2 then
+  if dim == 3 then
+    tanks[#tanks + 1] = { head = "g.formwork", args = { T{ F("cavity", "g.box{ min = " .. V("0", "0", "0") .. ", max = " .. V("0.16", "0.16", "0.16") .. " }", "solid"),
+                                       F("obstacles", "g.cylinder{ a = " .. V("0.12", "0.04", "0") .. ", b = " .. V("0.12", "0.04", "0.16")
+                                         .. ", radius = 0.01 }", "solid") } } }
+  else
     tanks[#tanks + 1] = { head = "g.formwork", args = { T{ F("cavity", "g.box{ min = {0, 0}, max = {0.16, 0.16} }", "solid"),
                                                         F("obstacles", "g.cylinder{ center = {0.12, 0.04}, radius = 0.01 }", "solid") } } }
   end

@@ -43,7 +43,9 @@ fails(function() scene:material{ name = "p", model = "bingham", yield = 3 } end,
 fails(function() scene:material{ name = "p", model = "bingham", yield_stress = -5 } end,
       "scene:material: yield_stress: expected >= 0, got -5")
 fails(function() scene:material{ name = "p", density = {} } end, "scene:material: density: expected a number, got table")
-fails(function() scene:material{ name = "p", density = 0 } end, "scene:material: density: expected > 0, got 0")
+fails(function() scene:material{ name = "p", density = 0 } end, "scene:material: density: expected in [0.01, 100000], got 0")
+-- found by tests/fuzz: a density of 5e-324 made 1/rho infinite and the pressure solve NaN
+fails(function() scene:material{ name = "p", density = 5e-324 } end, "scene:material: density: expected in [0.01, 100000], got 4.94066e-324")
 fails(function() scene:material{ density = 1000 } end, "scene:material: name: expected a string, got nil")
 fails(function() scene:material{ name = "p", model = "ca_assembly", mode = "eq99" } end,
       'scene:material: mode: expected one of "friction", "scaled_eq16", got "eq99"')
@@ -83,6 +85,9 @@ fails(function() scene:run{ t_end = -1 } end, "scene:run: t_end: expected > 0, g
 fails(function() scene:run{ stop = "never" } end, 'scene:run: stop: expected one of "time", "rest", got "never"')
 fails(function() scene:run{ t_ned = 1 } end, "scene:run: unknown key 't_ned'")
 fails(function() scene:run{ on_step = 3 } end, "scene:run: on_step: expected a function(info), got number")
+-- found by tests/fuzz: an output directory that cannot be made gave the std::filesystem text
+fails(function() scene:run{ t_end = 0.01, output = "/dev/null/x.h5" } end,
+      "scene:run: output: cannot create the directory '/dev/null' (Not a directory) for: /dev/null/x.h5")
 fails(function() scene:run{ probes = { csv = "x.csv" } } end, "scene:run: probes: every: expected a number, got nil")
 fails(function() scene:run{ probes = { every = 0.1, columns = { h = 1 } } } end, "scene:run: probes: columns: expected")
 fails(function() scene:box_stats{ min = { 0, 0 }, max = { 1, 1 }, field = "colour" } end, "scene:box_stats:")

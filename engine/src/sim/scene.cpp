@@ -58,7 +58,9 @@ int Scene::add_material(const MaterialDef& m) {
   impl_->check_not_initialized("material");
   if (m.name.empty()) throw ConfigError("material.name: expected a non-empty string");
   if (material_id(m.name) >= 0) throw ConfigError("material.name: '" + m.name + "' is already defined");
-  check_positive("material.density", m.density);
+  // Outside this range a density is a unit error or junk (5e-324 made 1/rho infinite: a NaN solve).
+  if (!(m.density >= 0.01 && m.density <= 1e5))
+    throw ConfigError(expected("material.density", "in [0.01, 1e5] kg/m^3", m.density));
   rheology::validate(m.law, "material");
   impl_->materials.push_back(m);
   return static_cast<int>(impl_->materials.size()) - 1;

@@ -130,7 +130,7 @@ TEST_CASE("scene input errors name the field and the value") {
   Scene s(ok);
   CHECK_THROWS_WITH_AS(s.initialize(), doctest::Contains("no fluid particles"), ConfigError);
   MaterialDef m{"m", -5};
-  CHECK_THROWS_WITH_AS(s.add_material(m), "material.density: expected > 0, got -5", ConfigError);
+  CHECK_THROWS_WITH_AS(s.add_material(m), "material.density: expected in [0.01, 1e5] kg/m^3, got -5", ConfigError);
 }
 
 TEST_CASE("overlapping fill is refused") {

@@ -71,7 +71,7 @@ struct SceneDef {
 
 struct MaterialDef {
   std::string name;         // unique, non-empty
-  double density = 1000;    // kg/m^3, > 0
+  double density = 1000;    // kg/m^3, in [0.01, 1e5]
   rheology::Law law = rheology::Newtonian{};
 };
 
