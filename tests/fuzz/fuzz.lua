@@ -66,14 +66,11 @@ local function write(path, text)
   f:close()
 end
 
-local dir = opt.dir or (os.tmpname() .. "_fuzz")
+local cwd = io.popen("pwd"):read("l")
+local function absolute(path) return path:find("^/") and path or (cwd .. "/" .. path) end
+local dir = absolute(opt.dir or (os.tmpname() .. "_fuzz"))
 sh("rm -rf " .. quote(dir) .. " && mkdir -p " .. quote(dir .. "/meshes"))
-local sccflow = opt.sccflow
-if not sccflow:find("^/") then
-  local p = io.popen("pwd")
-  sccflow = p:read("l") .. "/" .. sccflow
-  p:close()
-end
+local sccflow = absolute(opt.sccflow)
 
 -- ---- the case list ----------------------------------------------------------------------------
 local mesh_list = meshes.write(dir .. "/meshes")
