@@ -14,6 +14,11 @@ namespace {
 
 constexpr int kMaxWidth = 8;        // columns per pass; more right-hand sides are solved in groups
 constexpr long kRowsPerBlock = 4096;  // below this a block costs more in start-up than it saves
+// Above kRowsPerBlock rows: blocks of this many rows, at least kMinBlocks and at most kMaxBlocks,
+// whatever the thread count (so 1 and N threads sum the same partials in the same order); with
+// several blocks per thread the threads stay balanced (1 block more at most).
+constexpr long kRowsPerFixedBlock = 1024;
+constexpr long kMinBlocks = 4, kMaxBlocks = 256;
 
 // Calls f with the column count as a compile-time constant for the usual widths (1 pressure,
 // 3 viscosity, 2 once one viscosity component has converged), as a plain int otherwise.
@@ -273,9 +278,7 @@ void solve_group(const CsrView& A, const Eigen::MatrixXd& B, Eigen::MatrixXd& X,
 }  // namespace
 
 Blocks::Blocks(long rows) : rows_(rows), count_(1) {
-#ifdef _OPENMP
-  count_ = static_cast<int>(std::clamp<long>(rows / kRowsPerBlock, 1, omp_get_max_threads()));
-#endif
+  if (rows >= kRowsPerBlock) count_ = static_cast<int>(std::clamp(rows / kRowsPerFixedBlock, kMinBlocks, kMaxBlocks));
 }
 
 void Jacobi::setup(const CsrView& A, const Blocks& blocks) {

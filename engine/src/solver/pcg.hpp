@@ -10,9 +10,10 @@
 // block CG with shared search spaces (different iterates from the single-rhs solve, and a small
 // dense factorisation that can break down when columns become dependent).
 //
-// Determinism: rows are cut into a fixed number of static blocks (set by the row count and the
-// thread count); every reduction sums per-block partials in block order, whichever thread ran a
-// block. Same thread count, same bits.
+// Determinism: rows are cut into a fixed number of static blocks set by the row count alone (not
+// the thread count); every reduction sums per-block partials in block order, whichever thread ran
+// a block. Any thread count, same bits (docs/reliability.md).
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -43,7 +44,7 @@ template <class F>
 void Blocks::run(F&& f) const {
   // A block never depends on the thread that runs it: fewer threads than blocks just take turns.
 #ifdef _OPENMP
-#pragma omp parallel num_threads(count_)
+#pragma omp parallel num_threads(std::min(count_, omp_get_max_threads()))
   {
     const int nth = omp_get_num_threads();
     for (int b = omp_get_thread_num(); b < count_; b += nth) f(begin(b), begin(b + 1), b);

@@ -223,6 +223,28 @@ TEST_CASE("non-convergence names the system and the backend") {
   }
 }
 
+TEST_CASE("1 and 2 threads give the same bits (row blocks do not depend on the thread count)") {
+  const auto A = laplacian_3d(21, 0.05);  // 9,261 rows: 9 blocks of rows, whatever the threads
+  const Eigen::MatrixXd B = three_rhs(A.rows());
+  for (const auto& s : iterative_kinds(1e-9)) {
+    if (s.kind != "cg") continue;
+    CAPTURE(s.preconditioner);
+    Eigen::MatrixXd X1 = Eigen::MatrixXd::Zero(A.rows(), 3), X2 = X1;
+    decltype(make_solver(s)->solve(A, B, X1, "test")) r1, r2;
+    {
+      const ThreadCount one(1);
+      r1 = make_solver(s)->solve(A, B, X1, "test");
+    }
+    {
+      const ThreadCount two(2);
+      r2 = make_solver(s)->solve(A, B, X2, "test");
+    }
+    CHECK(r1.iterations == r2.iterations);
+    CHECK(r1.residual == r2.residual);
+    CHECK(X1 == X2);
+  }
+}
+
 TEST_CASE("reruns with 2 threads give the same bits") {
   const ThreadCount two(2);
   const auto A = laplacian_3d(21, 0.05);  // 9,261 rows: 2 blocks of rows
