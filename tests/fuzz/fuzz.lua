@@ -7,6 +7,8 @@
 --           (std::..., basic_string, bad_alloc), a sanitizer report, HDF5 diagnostics or any other
 --           stray line on stderr; for meshes also a malformed file that was accepted or a valid
 --           one that was refused.
+-- Cases run with OMP_NUM_THREADS=1 (a scene's own threads = N still applies): 2 jobs of 2 spinning
+-- OpenMP threads each on a loaded 2-core machine made a case of many tiny steps take > 30 s.
 -- Usage (stock lua5.4, or sccflow with --set key=value instead of --key value):
 --   lua5.4 tests/fuzz/fuzz.lua --sccflow build/sccflow [--seed 1] [--first 1] [--count 1000]
 --          [--meshes yes|no|only] [--jobs 2] [--timeout 30] [--max-steps 3] [--dir DIR] [--keep]
@@ -144,7 +146,7 @@ for b = 1, #jobs, opt.jobs do
     local j = jobs[k]
     local base = dir .. "/" .. j.name
     write(base .. ".lua", j.text)
-    cmds[#cmds + 1] = ("(cd %s && timeout -k 5 %d %s %s --quiet --max-steps %d --out %s >%s 2>%s; echo $? >%s) &")
+    cmds[#cmds + 1] = ("(cd %s && OMP_NUM_THREADS=1 timeout -k 5 %d %s %s --quiet --max-steps %d --out %s >%s 2>%s; echo $? >%s) &")
       :format(quote(dir), opt.timeout, quote(sccflow), quote(base .. ".lua"), opt["max-steps"], quote(base .. ".d"),
               quote(base .. ".out"), quote(base .. ".err"), quote(base .. ".rc"))
   end
