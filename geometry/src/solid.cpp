@@ -23,6 +23,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include "scc/core/error.hpp"
 
@@ -391,6 +392,14 @@ Solid Solid::translated(const Vec3& d) const {
 }
 
 void Solid::write(const std::string& path) const {
+  // Checked here: CGAL writes "Could not create file." to std::cerr (a stray line in sccflow's
+  // output, found by tests/fuzz) for a file it cannot create, and guesses nothing for other names.
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext != ".off" && ext != ".obj" && ext != ".stl" && ext != ".ply")
+    throw IoError("solid: cannot write the surface mesh (expected a file name ending in .off, .obj, .stl or .ply) to",
+                  path);
+  if (!std::ofstream(path, std::ios::binary | std::ios::app)) throw IoError("solid: cannot write the surface mesh to", path);
   bool ok = false;
   try {
     ok = CGAL::IO::write_polygon_mesh(path, impl_->mesh, CGAL::parameters::stream_precision(17));

@@ -88,6 +88,9 @@ do
   expect_err("vertex 2: expected finite coordinates within 1e9 m, got [1e+300,0,0]", g.mesh, {file = p3})
   for _, p in ipairs{p1, p2, p3} do os.remove(p) end
 end
+-- found by tests/fuzz: CGAL printed "Could not create file." besides the error
+expect_err("scc.Solid:write: solid: cannot write the surface mesh to: /proc/x.off", b.write, b, "/proc/x.off")
+expect_err("expected a file name ending in .off, .obj, .stl or .ply) to: x.xyz", b.write, b, "x.xyz")
 expect_err("scc.geometry.lbox: h_room: expected in (0, vertical_height", g.lbox, {h_room = 0.7})
 expect_err("scc.geometry.lbox: dim: expected in [2, 3], got 4", g.lbox, {dim = 4})
 expect_err("scc.geometry.lbox: spacing: expected > 0, got 0", g.lbox, {spacing = 0})
