@@ -291,7 +291,18 @@ TEST_CASE("a run killed at random moments leaves readable output") {
       }
       ::_exit(0);
     }
-    std::uniform_int_distribution<int> ms(50, 900);
+    // The kill comes at a random moment once the run is going (two frames written, at most 60 s of
+    // waiting): the same spread of moments on a fast machine and under a sanitizer.
+    const fs::path frames = dir / "k.frames";
+    for (int wait = 0; wait < 6000; ++wait) {
+      std::error_code ec;
+      int count = 0;
+      if (fs::is_directory(frames, ec))
+        for (const auto& e : fs::directory_iterator(frames, ec)) count += e.path().extension() == ".h5";
+      if (count >= 2) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    std::uniform_int_distribution<int> ms(0, 400);
     std::this_thread::sleep_for(std::chrono::milliseconds(ms(rng)));
     ::kill(child, SIGKILL);
     int status = 0;
@@ -337,7 +348,7 @@ TEST_CASE("a run killed at random moments leaves readable output") {
       if (c >= 0) H5Fclose(c);
     }
   }
-  CHECK(killed_with_frames >= 10);  // most kills came in the middle of the run
+  CHECK(killed_with_frames >= 15);  // the kills came in the middle of the run
   fs::remove_all(dir);
 }
 

@@ -58,7 +58,7 @@ namespace scc {
   X(double, max_speed, 100.0, "m/s", positive(), "a particle faster than this fails the step (NumericalError)")  \
   X(double, max_step_motion, 1.0, "l0", positive(),                                                                \
     "a fluid particle that moves farther than this in one step fails the step (NumericalError)")                  \
-  X(int, threads, 0, "-", at_least(0), "OpenMP threads, 0 = the OpenMP default (all cores; docs/benchmarks.md)")
+  X(int, threads, 0, "-", closed(0, 512), "OpenMP threads, 0 = the OpenMP default (all cores; docs/benchmarks.md)")
 
 inline constexpr ParamAlias kSceneAliases[] = {{"tolerance", "solver_tolerance"},
                                                {"max_iterations", "solver_max_iterations"}};
@@ -74,7 +74,7 @@ struct SceneDef {
 
 struct MaterialDef {
   std::string name;         // unique, non-empty
-  double density = 1000;    // kg/m^3, > 0
+  double density = 1000;    // kg/m^3, in [0.01, 1e5]
   rheology::Law law = rheology::Newtonian{};
 };
 
