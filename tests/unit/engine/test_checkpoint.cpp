@@ -273,6 +273,7 @@ TEST_CASE("a run killed at random moments leaves readable output") {
     fs::remove(h5);
     fs::remove(csv);
     fs::remove(ck);
+    fs::remove_all(dir / "k.frames");  // the last trial's frames, which the wait below would count
     const pid_t child = ::fork();
     REQUIRE(child >= 0);
     if (child == 0) {
