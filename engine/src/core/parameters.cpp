@@ -35,6 +35,17 @@ std::string_view type_name(ParamType t) {
   return "?";
 }
 
+std::vector<std::string> split_list(std::string_view text, char separator) {
+  std::vector<std::string> items;
+  for (std::size_t start = 0; start < text.size();) {
+    std::size_t end = text.find(separator, start);
+    if (end == std::string_view::npos) end = text.size();
+    items.emplace_back(text.substr(start, end - start));
+    start = end + 1;
+  }
+  return items;
+}
+
 namespace {
 // Calls f(choice) for every entry of "a|b|c".
 template <class F>

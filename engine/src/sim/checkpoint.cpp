@@ -26,6 +26,7 @@
 
 #include "io/hdf5_handle.hpp"
 #include "scc/core/error.hpp"
+#include "scc/core/parameters.hpp"
 #include "scene_impl.hpp"
 
 namespace scc {
@@ -123,14 +124,7 @@ void get_report(hid_t g, RunReport& r, const std::string& path) {
   r.stop_reason = io::h5::read_string_attribute(g, "stop_reason", path);
   r.output = io::h5::read_string_attribute(g, "output", path);
   r.probes_csv = io::h5::read_string_attribute(g, "probes_csv", path);
-  r.probe_columns.clear();
-  const std::string cols = io::h5::read_string_attribute(g, "probe_columns", path);
-  for (std::size_t a = 0; a < cols.size();) {
-    std::size_t b = cols.find('\n', a);
-    if (b == std::string::npos) b = cols.size();
-    r.probe_columns.push_back(cols.substr(a, b - a));
-    a = b + 1;
-  }
+  r.probe_columns = split_list(io::h5::read_string_attribute(g, "probe_columns", path), '\n');
   r.probe_rows = get_rows(g, "probe_rows", path);
 }
 
@@ -341,14 +335,9 @@ void Scene::Impl::read_checkpoint(const std::string& path) {
   run.next_checkpoint = io::h5::read_double_attribute(r, "next_checkpoint", path);
   run.wall_before = io::h5::read_double_attribute(r, "wall_before", path);
   {
-    const std::string params = io::h5::read_string_attribute(r, "parameters", path);
-    for (std::size_t a = 0; a < params.size();) {
-      std::size_t b = params.find('\n', a);
-      if (b == std::string::npos) b = params.size();
-      const std::string kv = params.substr(a, b - a);
+    for (const std::string& kv : split_list(io::h5::read_string_attribute(r, "parameters", path), '\n')) {
       const std::size_t eq = kv.find('=');
       if (eq != std::string::npos) run.parameters.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-      a = b + 1;
     }
   }
   {

@@ -104,14 +104,10 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step, const ProbeSp
   if (d.stop == "steady") {
     if (!probes) throw ConfigError("run: stop = \"steady\" watches the probes: give a probe series");
     std::vector<std::string> names;
-    for (std::size_t a = 0; a < d.steady_columns.size();) {
-      std::size_t b = d.steady_columns.find(',', a);
-      if (b == std::string::npos) b = d.steady_columns.size();
-      std::string name = d.steady_columns.substr(a, b - a);
+    for (std::string name : split_list(d.steady_columns, ',')) {
       name.erase(0, name.find_first_not_of(' '));
       name.erase(name.find_last_not_of(' ') + 1);
       if (!name.empty()) names.push_back(name);
-      a = b + 1;
     }
     if (names.empty()) names = probes->columns;
     for (const auto& name : names) {

@@ -12,10 +12,15 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <vector>
 
 #include "scc/core/types.hpp"
 
 namespace scc {
+
+// The items of a list written as text ("a,b", or one item per line), in order; an empty text gives
+// none and a trailing separator adds no item.
+std::vector<std::string> split_list(std::string_view text, char separator);
 
 // Allowed values of a number: [lo, hi], each end open or closed. Messages take their text from it.
 struct Range {
