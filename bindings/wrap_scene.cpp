@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <optional>
 #include <string>
@@ -93,10 +94,38 @@ void read_periodic(lua_State* L, int idx, const char* fname, SceneDef& d) {
   lua_pop(L, 1);
 }
 
+// The --scene key=value options over the script's table at idx: a copy of it with them set
+// (numbers and true/false converted, as --set does), so that they are checked like the script's.
+void apply_scene_overrides(lua_State* L, int idx) {
+  const auto& over = run_settings().scene;
+  if (over.empty()) return;
+  lua_newtable(L);
+  const int copy = lua_gettop(L);
+  lua_pushnil(L);
+  while (lua_next(L, idx) != 0) {
+    lua_pushvalue(L, -2);
+    lua_insert(L, -2);
+    lua_settable(L, copy);
+  }
+  for (const auto& [key, text] : over) {
+    char* end = nullptr;
+    const long long iv = std::strtoll(text.c_str(), &end, 10);
+    const bool integer = !text.empty() && *end == '\0';
+    const double v = std::strtod(text.c_str(), &end);
+    if (integer) lua_pushinteger(L, iv);
+    else if (!text.empty() && *end == '\0') lua_pushnumber(L, v);
+    else if (text == "true" || text == "false") lua_pushboolean(L, text == "true");
+    else lua_pushstring(L, text.c_str());
+    lua_setfield(L, copy, key.c_str());
+  }
+  lua_replace(L, idx);
+}
+
 // ---- scc.scene{...} --------------------------------------------------------------------------------
 int l_scene(lua_State* L) {
   const char* fname = "scc.scene";
   opt_table(L, 1);
+  apply_scene_overrides(L, 1);
   SceneDef& d = scratch<SceneDef>(L);
   read_parameters(L, 1, fname, d);
   if (d.dim == 2 && !has_field(L, 1, "gravity")) d.gravity = Vec3(0, -9.81, 0);

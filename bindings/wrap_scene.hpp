@@ -42,6 +42,7 @@ struct RunSettings {
   std::string case_name;         // default RunDef::case_name (the script's file name)
   std::string restart;           // default RunDef::restart (--restart FILE)
   std::vector<std::pair<std::string, std::string>> parameters;  // --set name=value, into run metadata
+  std::vector<std::pair<std::string, std::string>> scene;  // --scene key=value: over every scc.scene{}
 };
 RunSettings& run_settings();
 

@@ -1,5 +1,5 @@
 // sccflow: runs a Lua case script with the scc module built in.
-//   sccflow [CASE.lua] [--set name=value ...] [--max-steps N] [--out DIR] [--quiet] [--threads N]
+//   sccflow [CASE.lua] [--set name=value ...] [--scene key=value ...] [--max-steps N] [--out DIR] [--quiet] [--threads N]
 //   sccflow test DIR|FILE... [options]   runs the test_*.lua suites (scc.test, scc.run_tests)
 //   sccflow --list                       the shipped cases with their one-line descriptions
 // Without CASE.lua it runs the default case (cases/default.lua). Any error: "sccflow: error:
@@ -56,6 +56,9 @@ const char* kUsage =
     "  --out DIR         output directory returned by scc.output_dir() (default: out)\n"
     "  --quiet           no progress line\n"
     "  --threads N       OpenMP threads for every scene (overrides the script)\n"
+    "  --scene key=value a scene option (scc.scene's keys, e.g. solver_tolerance=1e-6) for every\n"
+    "                    scene the script makes, over the script's value; recorded in the run\n"
+    "                    metadata as scene.key (repeatable)\n"
     "  --restart FILE    continue the case from a checkpoint that scene:run wrote\n"
     "                    (scene:run{checkpoint = {file =, every =}}); same script and --set\n"
     "  --list            the shipped cases with their descriptions, and where they are\n"
@@ -71,6 +74,7 @@ struct Options {
   bool test = false;
   bool list = false;
   std::vector<std::pair<std::string, std::string>> sets;
+  std::vector<std::pair<std::string, std::string>> scene;  // --scene key=value
   long max_steps = -1;
   std::string out = "out";
   bool quiet = false;
@@ -119,6 +123,13 @@ std::string parse(int argc, char** argv, Options& o) {
       auto eq = s.find('=');
       if (eq == std::string::npos || eq == 0) return "--set: expected name=value, got '" + s + "'";
       o.sets.emplace_back(s.substr(0, eq), s.substr(eq + 1));
+    } else if (a == "--scene" || a.rfind("--scene=", 0) == 0) {
+      const char* v = a == "--scene" ? value("--scene") : argv[i] + 8;
+      if (!v) return "--scene: expected key=value";
+      std::string s = v;
+      auto eq = s.find('=');
+      if (eq == std::string::npos || eq == 0) return "--scene: expected key=value, got '" + s + "'";
+      o.scene.emplace_back(s.substr(0, eq), s.substr(eq + 1));
     } else if (a == "--max-steps") {
       const char* v = value(a.c_str());
       long n = 0;
@@ -376,6 +387,7 @@ int main(int argc, char** argv) {
     s.threads = o.threads;
     s.output_dir = o.out;
     s.parameters = o.sets;
+    s.scene = o.scene;
     try {
       return run_tests(o);
     } catch (const std::exception& e) {
@@ -396,6 +408,8 @@ int main(int argc, char** argv) {
   s.restart = o.restart;
   s.case_name = std::filesystem::path(o.script).stem().string();
   s.parameters = o.sets;
+  s.scene = o.scene;
+  for (const auto& [k, v] : o.scene) s.parameters.emplace_back("scene." + k, v);
 
   std::string err;
   try {

@@ -48,6 +48,27 @@ assert(lines[1] == ("integer 42 abc true 7 43 %s %s/a.h5"):format(outdir, outdir
 assert(lines[2]:find("scc.param: label: expected a number, got \"abc\"", 1, true), lines[2])
 assert(lines[3] == "3 steps", lines[3])
 
+-- --scene key=value: over the script's value for every scene (dt_max 1e-3 s by default: the tiny
+-- scene's 3 steps would end at t = 3 ms), recorded as scene.key; checked like the script's keys
+local timed = tmp .. "_timed.lua"
+write(timed, [[
+local scc = require "scc"
+local s = scc.scene{ dim = 2, spacing = 0.01, dt_max = 1e-3 }
+local w = s:material{ name = "w" }
+s:add_particles(w, { 0.005, 0.005, 0.015, 0.005 })
+local r = s:run{ t_end = 100 }
+local f = assert(io.open(params.result, "w"))
+f:write(string.format("%.6g", r.time), "\n")
+f:close()
+]])
+code, out, err = run(("%q --set result=%q --max-steps 3 --quiet --scene dt_max=2.5e-4 --out %q"):format(timed, result, outdir))
+assert(code == 0, "--scene: " .. tostring(err))
+assert(read(result) == "0.00075\n", "--scene dt_max: t after 3 steps " .. read(result))
+code, _, err = run(("%q --set result=%q --max-steps 3 --quiet --scene dt_max=fast"):format(timed, result))
+assert(code == 1 and err:find("scc.scene: dt_max: expected a number", 1, true), err)
+code, _, err = run("--scene dt_max")
+assert(code == 2 and err:find("--scene: expected key=value", 1, true), err)
+
 -- an error in the script: exit 1, "sccflow: error: <file>:<line>: <message>"
 local bad = tmp .. "_bad.lua"
 write(bad, 'local scc = require "scc"\nlocal s = scc.scene{ spacing = -2 }\n')
@@ -55,6 +76,6 @@ code, _, err = run(("%q --quiet"):format(bad))
 assert(code == 1, "exit code " .. tostring(code))
 assert(err == ("sccflow: error: %s:2: scc.scene: spacing: expected > 0, got -2\n"):format(bad), err)
 
-for _, p in ipairs{ tmp, tmp .. ".out", tmp .. ".err", case, result, bad } do os.remove(p) end
+for _, p in ipairs{ tmp, tmp .. ".out", tmp .. ".err", case, result, bad, timed } do os.remove(p) end
 os.remove(outdir)
 print("test_cli: ok")
