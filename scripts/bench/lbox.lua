@@ -3,6 +3,9 @@
 -- seconds per step split by stage, the solver iterations per step and the peak memory per particle.
 --   sccflow scripts/bench/lbox.lua [--set spacing=0.01 --set steps=10 --set warm=0 --set threads=2]
 --        [--set set_KEY=VALUE: a scene option, e.g. set_solver_tolerance=1e-6]
+--        [--set checkpoint=FILE: the warm run writes a checkpoint at its end; a later
+--         `sccflow scripts/bench/lbox.lua ... --restart FILE` skips the warm run and times the
+--         steps after it, so variants of the engine or of its options are timed from one state]
 local scc = require "scc"
 local lbox = require "scc.lbox"
 
@@ -23,7 +26,10 @@ local scene, info = lbox.build(m, { spacing = spacing, wall_slip = { tau_sy = 14
                                     restraint = { a = 1090, b = 1180, gamma_f = 0.76 }, scene = opts })
 local c = scene:count()
 scene:step()  -- initialisation and the first neighbour build, not timed
-if warm > 0 then scene:run{ t_end = warm, progress = false } end
+local checkpoint = scc.param("checkpoint", "")
+if warm > 0 then
+  scene:run{ t_end = warm, progress = false, checkpoint = checkpoint ~= "" and { file = checkpoint } or nil }
+end
 local r = scene:run{ t_end = 1e9, max_steps = steps, progress = false }
 local function peak_memory()
   local f = io.open("/proc/self/status")

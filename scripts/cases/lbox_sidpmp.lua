@@ -43,7 +43,7 @@ local scene, info = lbox.build(nil, {
   spacing = spacing,
   wall_slip = { tau_sy = 102, eta_s = 2.41 },  -- Table 4, mortar
   scene = { dt_max = scc.param("dt_max", 2e-3), courant = scc.param("courant", 0.2), threads = scc.param("threads", 0),
-            solver_tolerance = scc.param("tolerance", 1e-8) },
+            solver_tolerance = scc.param("tolerance", 1e-6) },
   fill = function(s, region, lattice)
     s:material(scc.materials.mortar{ name = "mortar", density = paper.mortar_density })
     s:material(scc.materials.table3("crushed_stone", { name = "ca", density = agg.density }))

@@ -35,7 +35,7 @@ local scene, info = lbox.build(material, {
   wall_slip = { tau_sy = c.tau_sy, eta_s = c.eta_s },
   restraint = { a = c.a, b = c.b, gamma_f = c.gamma_f },
   scene = { dt_max = scc.param("dt_max", 2e-3), courant = scc.param("courant", 0.2), threads = scc.param("threads", 0),
-            solver_tolerance = scc.param("tolerance", 1e-8), pressure_solver = scc.param("pressure_solver", "cg"),
+            solver_tolerance = scc.param("tolerance", 1e-6), pressure_solver = scc.param("pressure_solver", "cg"),
             viscosity_solver = scc.param("viscosity_solver", "cg") },
 })
 print(string.format("L-box SPMP, concrete No. %d: %d particles of %.0f mm, %s", series, info.fluid,

@@ -31,14 +31,14 @@ namespace scc {
   X(double, re_laplacian, 3.1, "l0", closed(1.5, 4.5), "radius of the Laplacian (viscosity, PPE)")                \
   X(double, surface_beta, 0.97, "-", open(0, 1), "free surface if n* < beta n0 ...")                               \
   X(double, surface_count, 0.85, "-", open_closed(0, 1), "... and the neighbour count < this share of N0")        \
-  X(double, courant, 0.2, "-", open_closed(0, 1), "dt <= courant l0 / |u|max (fluid and walls); the first step also <= courant sqrt(l0 / |g + f|)") \
+  X(double, courant, 0.2, "-", open_closed(0, 1), "dt <= courant l0 / |u|max and <= courant sqrt(l0 / |g + f|)") \
   X(double, dt_max, 1e-3, "s", positive(), "largest time step")                                                    \
   X(double, dt_min, 1e-7, "s", positive(), "a step below this stops the run (NumericalError); <= dt_max")          \
   X(double, neighbour_skin, 0.2, "l0", closed(0, 2),                                                               \
     "neighbour lists hold pairs within re + skin and are rebuilt once a particle moved skin/2")                    \
   X(int, max_retries, 4, "-", closed(0, 20),                                                                       \
     "a failed step (solver, runaway or leaked particle) is restored and retried with half the dt this many times") \
-  X(double, dt_growth, 1.25, "-", closed(1, 10), "a step is at most this factor longer than the last one (also after a rejected step)") \
+  X(double, dt_growth, 1.25, "-", closed(1, 10), "after a rejected step dt grows back by at most this factor per step") \
   X(double, collision_distance, 0.8, "l0", closed_open(0, 1), "collision guard: approaching pairs closer than this are pushed apart") \
   X(double, collision_restitution, 0.2, "-", closed(0, 1), "restitution of the collision guard")                  \
   X(double, density_weight, 0.01, "-", closed(0, 1), "gamma: share of the density-deviation source in the PPE")   \
@@ -49,7 +49,7 @@ namespace scc {
     "linear solver of the PPE (amg: CG with hypre BoomerAMG; eigen_cg: Eigen's CG, the reference)")                \
   X(std::string, viscosity_solver, "cg", "-", one_of("cg|amg|eigen_cg|cholmod"), "linear solver of the implicit viscous step") \
   X(std::string, preconditioner, "jacobi", "-", one_of("jacobi|ichol"), "preconditioner of cg")                   \
-  X(double, solver_tolerance, 1e-8, "-", open_closed(0, 1e-2), "relative residual of the linear solves")          \
+  X(double, solver_tolerance, 1e-6, "-", open_closed(0, 1e-2), "relative residual of the linear solves (docs/benchmarks.md: 1e-6 gives the validations of 1e-8)") \
   X(double, pressure_tolerance, 0.0, "-", closed(0, 1e-2), "relative residual of the PPE; 0: solver_tolerance")   \
   X(double, viscosity_tolerance, 0.0, "-", closed(0, 1e-2), "relative residual of the viscous step; 0: solver_tolerance") \
   X(int, amg_reuse, 10, "-", at_least(1), "amg: solves that may share one multigrid hierarchy")                  \
