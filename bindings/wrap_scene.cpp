@@ -69,6 +69,45 @@ const LuaKey kSceneLuaKeys[2] = {
      "{ x = {lo, hi}, y = ..., z = ... }: periodic axes and their bounds (longer than 3 re_laplacian l0)"},
 };
 
+// Positions at stack index idx: {{x,y,z}, ...} or the flat {x1,y1,z1, x2,...}, into pts.
+void read_positions(lua_State* L, int idx, const char* fname, SceneBox& box, std::vector<Vec3>& pts) {
+  if (!lua_istable(L, idx)) type_error(L, fname, "positions", "a table of positions", idx);
+  int dim = dim_of(box);
+  lua_Integer n = luaL_len(L, idx);
+  if (n <= 0) return;
+  lua_geti(L, idx, 1);
+  bool flat = lua_type(L, -1) == LUA_TNUMBER;
+  lua_pop(L, 1);
+  if (flat) {
+    if (n % dim != 0) {
+      char got[96];
+      std::snprintf(got, sizeof got, "%lld numbers", static_cast<long long>(n));
+      field_error(L, fname, "positions", dim == 3 ? "a flat array of 3 n numbers" : "a flat array of 2 n numbers",
+                  got);
+    }
+    pts.resize(static_cast<std::size_t>(n / dim), Vec3::Zero());
+    for (lua_Integer i = 0; i < n; ++i) {
+      lua_geti(L, idx, i + 1);
+      if (lua_type(L, -1) != LUA_TNUMBER) {
+        char key[64];
+        std::snprintf(key, sizeof key, "positions[%lld]", static_cast<long long>(i + 1));
+        type_error(L, fname, key, "a number", -1);
+      }
+      pts[static_cast<std::size_t>(i / dim)][static_cast<int>(i % dim)] = lua_tonumber(L, -1);
+      lua_pop(L, 1);
+    }
+  } else {
+    pts.reserve(static_cast<std::size_t>(n));
+    for (lua_Integer i = 1; i <= n; ++i) {
+      lua_geti(L, idx, i);
+      char key[64];
+      std::snprintf(key, sizeof key, "positions[%lld]", static_cast<long long>(i));
+      pts.push_back(to_vec3(L, -1, fname, key));
+      lua_pop(L, 1);
+    }
+  }
+}
+
 namespace {
 
 // periodic = { x = {lo, hi}, y = {lo, hi}, z = {lo, hi} }
@@ -215,45 +254,6 @@ int scene_fill(lua_State* L) { return fill_points(L, "scene:fill", true); }
 // points scene:fill would fill, not added (to split them between mortar and CA particles in Lua).
 int scene_lattice_points(lua_State* L) { return fill_points(L, "scene:lattice_points", false); }
 
-// Positions at stack index idx: {{x,y,z}, ...} or the flat {x1,y1,z1, x2,...}, into pts.
-void read_positions(lua_State* L, int idx, const char* fname, SceneBox& box, std::vector<Vec3>& pts) {
-  if (!lua_istable(L, idx)) type_error(L, fname, "positions", "a table of positions", idx);
-  int dim = dim_of(box);
-  lua_Integer n = luaL_len(L, idx);
-  if (n <= 0) return;
-  lua_geti(L, idx, 1);
-  bool flat = lua_type(L, -1) == LUA_TNUMBER;
-  lua_pop(L, 1);
-  if (flat) {
-    if (n % dim != 0) {
-      char got[96];
-      std::snprintf(got, sizeof got, "%lld numbers", static_cast<long long>(n));
-      field_error(L, fname, "positions", dim == 3 ? "a flat array of 3 n numbers" : "a flat array of 2 n numbers",
-                  got);
-    }
-    pts.resize(static_cast<std::size_t>(n / dim), Vec3::Zero());
-    for (lua_Integer i = 0; i < n; ++i) {
-      lua_geti(L, idx, i + 1);
-      if (lua_type(L, -1) != LUA_TNUMBER) {
-        char key[64];
-        std::snprintf(key, sizeof key, "positions[%lld]", static_cast<long long>(i + 1));
-        type_error(L, fname, key, "a number", -1);
-      }
-      pts[static_cast<std::size_t>(i / dim)][static_cast<int>(i % dim)] = lua_tonumber(L, -1);
-      lua_pop(L, 1);
-    }
-  } else {
-    pts.reserve(static_cast<std::size_t>(n));
-    for (lua_Integer i = 1; i <= n; ++i) {
-      lua_geti(L, idx, i);
-      char key[64];
-      std::snprintf(key, sizeof key, "positions[%lld]", static_cast<long long>(i));
-      pts.push_back(to_vec3(L, -1, fname, key));
-      lua_pop(L, 1);
-    }
-  }
-}
-
 // The arguments of scene:add_particles and scene:add_body, (material, positions, {velocity =});
 // `add(material, points, velocity)` adds them and returns the integer the method returns.
 template <class Add>
@@ -359,6 +359,7 @@ void register_scene(lua_State* L) {
     add_wall_methods(L);
     add_run_methods(L);
     add_field_methods(L);
+    add_casting_methods(L);
     lua_setfield(L, -2, "__index");
   }
   lua_pop(L, 1);

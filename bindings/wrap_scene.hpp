@@ -7,6 +7,7 @@
 //   wrap_run.cpp         scene:initialize / step / run, the probe series of a run, time, n0
 //   wrap_fields.cpp      scene:field and the probes that read particle fields
 //   wrap_parameters.cpp  the SceneDef / RunDef registries in Lua: readers, keys, scc.parameters()
+//   wrap_casting.cpp     scene:inlet / set_inlet / outlet / remove_wall / casting / unfilled
 //   wrap_materials.cpp   scc.materials (the paper's parameter sets) and the material-law readers
 //
 // Long jumps: Lua errors are C long jumps. Every C++ value a method builds (definition structs,
@@ -120,12 +121,19 @@ struct BusyGuard {
   ~BusyGuard() { box.busy = false; }
 };
 
+// Positions at stack index idx: {{x,y,z}, ...} or the flat {x1,y1,z1, x2,...}, into pts.
+void read_positions(lua_State* L, int idx, const char* fname, SceneBox& box, std::vector<Vec3>& pts);
+// Calls the function in registry slot `ref` with t on box's thread; returns its 2 or 3 numbers
+// (a CallbackError names `what` on a bad result).
+Vec3 call_vector_fn(SceneBox* box, int ref, double t, const char* what);
+
 // The scene methods of each file: add_*_methods(L) sets them into the method table at the top of
 // the stack and registers the file's own metatables.
 void add_material_methods(lua_State* L);
 void add_wall_methods(lua_State* L);
 void add_run_methods(lua_State* L);
 void add_field_methods(lua_State* L);
+void add_casting_methods(lua_State* L);  // wrap_casting.cpp: inlets, outlets, remove_wall, unfilled
 
 // ---- parameters (wrap_parameters.cpp) --------------------------------------------------------------
 // A key read by the bindings themselves, not a definition-struct parameter (origin, periodic,

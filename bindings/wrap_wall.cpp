@@ -197,39 +197,6 @@ int scene_rebars(lua_State* L) {
   return n;
 }
 
-// ---- moving walls ---------------------------------------------------------------------------------
-// Calls the function in registry slot `ref` with t on box's thread; returns its 2 or 3 numbers.
-Vec3 call_vector_fn(SceneBox* box, int ref, double t, const char* what) {
-  lua_State* L = box->L;
-  if (!L) throw Error(std::string(what) + ": called outside a scene method");
-  if (!lua_checkstack(L, 6)) throw Error(std::string(what) + ": Lua stack overflow");
-  int top = lua_gettop(L);
-  lua_rawgeti(L, LUA_REGISTRYINDEX, ref);
-  lua_pushnumber(L, t);
-  if (lua_pcall(L, 1, 3, 0) != LUA_OK) {
-    std::string msg = lua_tostring(L, -1) ? lua_tostring(L, -1) : "error object is not a string";
-    lua_settop(L, top);
-    throw CallbackError(msg);
-  }
-  Vec3 v(0, 0, 0);
-  int need = box->scene->def().dim;
-  for (int k = 0; k < 3; ++k) {
-    int i = top + 1 + k;
-    if (lua_type(L, i) == LUA_TNUMBER) {
-      v[k] = lua_tonumber(L, i);
-    } else if (k < need || !lua_isnil(L, i)) {
-      std::string got = luaL_typename(L, i);
-      lua_settop(L, top);
-      throw CallbackError(std::string(what) + ": expected the function to return " +
-                          std::to_string(need) + " numbers (x, y" + (need == 3 ? ", z" : "") +
-                          "), got " + got + " as value " + std::to_string(k + 1));
-    }
-  }
-  lua_settop(L, top);
-  if (!v.allFinite()) throw CallbackError(std::string(what) + ": the function returned a non-finite value");
-  return v;
-}
-
 // scene:moving_wall(wall, function(t) return dx, dy, dz end)
 // scene:moving_wall(wall, { displacement = fn } | { velocity = fn })
 int scene_moving_wall(lua_State* L) {
@@ -304,6 +271,38 @@ const luaL_Reg kWallMethods[] = {
 };
 
 }  // namespace
+
+// Calls the function in registry slot `ref` with t on box's thread; returns its 2 or 3 numbers.
+Vec3 call_vector_fn(SceneBox* box, int ref, double t, const char* what) {
+  lua_State* L = box->L;
+  if (!L) throw Error(std::string(what) + ": called outside a scene method");
+  if (!lua_checkstack(L, 6)) throw Error(std::string(what) + ": Lua stack overflow");
+  int top = lua_gettop(L);
+  lua_rawgeti(L, LUA_REGISTRYINDEX, ref);
+  lua_pushnumber(L, t);
+  if (lua_pcall(L, 1, 3, 0) != LUA_OK) {
+    std::string msg = lua_tostring(L, -1) ? lua_tostring(L, -1) : "error object is not a string";
+    lua_settop(L, top);
+    throw CallbackError(msg);
+  }
+  Vec3 v(0, 0, 0);
+  int need = box->scene->def().dim;
+  for (int k = 0; k < 3; ++k) {
+    int i = top + 1 + k;
+    if (lua_type(L, i) == LUA_TNUMBER) {
+      v[k] = lua_tonumber(L, i);
+    } else if (k < need || !lua_isnil(L, i)) {
+      std::string got = luaL_typename(L, i);
+      lua_settop(L, top);
+      throw CallbackError(std::string(what) + ": expected the function to return " +
+                          std::to_string(need) + " numbers (x, y" + (need == 3 ? ", z" : "") +
+                          "), got " + got + " as value " + std::to_string(k + 1));
+    }
+  }
+  lua_settop(L, top);
+  if (!v.allFinite()) throw CallbackError(std::string(what) + ": the function returned a non-finite value");
+  return v;
+}
 
 int wall_arg(lua_State* L, SceneBox& box, int idx, const char* fname) {
   idx = lua_absindex(L, idx);

@@ -154,6 +154,7 @@ struct RunWriter::Impl {
   std::string frames_rel;  // its name relative to the run file's directory
   std::string case_name;
   Attributes meta, parameters;
+  std::vector<StageRecord> stages;
   std::vector<xdmf::FrameRecord> frames;
   bool closed = false;
 
@@ -181,6 +182,17 @@ struct RunWriter::Impl {
       write_all(m.get(), meta, path);
       h5::Handle pg = h5::create_group(m.get(), "parameters", path);
       write_all(pg.get(), parameters, path);
+      if (!stages.empty()) {
+        h5::Handle sg = h5::create_group(m.get(), "stages", path);
+        for (std::size_t k = 0; k < stages.size(); ++k) {
+          h5::Handle g = h5::create_group(sg.get(), frame_name(k), path);
+          h5::write_attribute(g.get(), "name", stages[k].name, path);
+          h5::write_attribute(g.get(), "t_start", stages[k].t_start, path);
+          h5::write_attribute(g.get(), "t_end", stages[k].t_end, path);
+          h5::write_attribute(g.get(), "first_frame", std::int64_t{stages[k].first_frame}, path);
+          h5::write_attribute(g.get(), "frames", std::int64_t{stages[k].frames}, path);
+        }
+      }
       h5::Handle fg = h5::create_group(file.get(), "frames", path);
       for (std::size_t k = 0; k < frames.size(); ++k) {
         const std::string target = frames_rel + "/" + frame_name(k) + ".h5";
@@ -243,6 +255,19 @@ RunWriter::RunWriter(const std::string& path, Continue c) : impl_(std::make_uniq
     m.meta = read_all(meta.get(), path);
     h5::Handle pg = h5::open_group(meta.get(), "parameters", path);
     m.parameters = read_all(pg.get(), path);
+    if (h5::has_link(meta.get(), "stages")) {
+      h5::Handle sg = h5::open_group(meta.get(), "stages", path);
+      for (const auto& name : h5::link_names(sg.get(), path)) {
+        h5::Handle g = h5::open_group(sg.get(), name, path);
+        StageRecord r;
+        r.name = h5::read_string_attribute(g.get(), "name", path);
+        r.t_start = h5::read_double_attribute(g.get(), "t_start", path);
+        r.t_end = h5::read_double_attribute(g.get(), "t_end", path);
+        r.first_frame = static_cast<int>(h5::read_int_attribute(g.get(), "first_frame", path));
+        r.frames = static_cast<int>(h5::read_int_attribute(g.get(), "frames", path));
+        m.stages.push_back(std::move(r));
+      }
+    }
     m.case_name = h5::read_string_attribute(meta.get(), "case", path);
   }
   static const std::set<std::string> fixed = {"position", "velocity", "pressure", "kind"};
@@ -283,6 +308,12 @@ void RunWriter::set_attribute(const std::string& name, double value) {
 void RunWriter::set_parameter(const std::string& name, const std::string& value) {
   impl_->require_open();
   set_in(impl_->parameters, name, value);
+  impl_->write_index();
+}
+
+void RunWriter::set_stages(const std::vector<StageRecord>& stages) {
+  impl_->require_open();
+  impl_->stages = stages;
   impl_->write_index();
 }
 

@@ -2,7 +2,7 @@
 // stopped at any step continues bit-identically (same thread count, the "cg" or "cholmod" solver;
 // "amg" sets its hierarchy up anew, so it continues within the solver tolerance instead).
 //
-// Layout (format "sccflow-checkpoint" version 1):
+// Layout (format "sccflow-checkpoint" version 2; version 1, without the casting groups, is read too):
 //   /meta        attributes format, version, dim, spacing, created; clock_time, clock_steps,
 //                clock_dt_last, clock_dt_limit; fluid_count, removed_count, removed_volume,
 //                lists_valid
@@ -14,6 +14,10 @@
 //   /run         the run in progress (RunState: schedule, totals, probe rows, the case's
 //                parameters as "name=value" lines)
 //   /finished/NNNNN the reports of the runs that ended
+//   /inlets/NNNNN, /outlets/NNNNN  attributes name and the totals (InletTotals, OutletTotals)
+//   /sequence    attributes output, frames, last_frame, first_stage; /sequence/stages/NNNNN the
+//                stages (name, t_start, t_end, first_frame, frames)
+//   walls that were taken away between stages carry the attribute removed = 1 and no members
 // The definition (materials, wall geometry and motion laws, restraints) is not in it: the case
 // script builds the scene again, and read_checkpoint checks that it is the same scene.
 #include <hdf5.h>
@@ -34,7 +38,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using io::h5::Handle;
-constexpr std::int64_t kVersion = 1;
+constexpr std::int64_t kVersion = 2;
 
 std::string index_name(std::size_t k) {
   char buf[24];
@@ -103,11 +107,17 @@ std::vector<std::vector<double>> get_rows(hid_t g, const std::string& name, cons
   X(steps) X(time) X(wall_time) X(frames) X(viscosity_iterations) X(pressure_iterations) X(rejected)      \
   X(neighbour_builds) X(removed) X(t_neighbours) X(t_rheology) X(t_viscosity) X(t_pressure) X(t_other)   \
   X(checkpoints) X(steady_since)
+// Added with version 2 (absent in version 1: 0).
+#define SCC_RUN_REPORT_NUMBERS_V2(X) X(poured) X(drained)
+
+bool has_attribute(hid_t obj, const char* name) { return H5Aexists(obj, name) > 0; }
 
 void put_report(hid_t g, const RunReport& r, const std::string& path) {
 #define SCC_PUT(f) io::h5::write_attribute(g, #f, static_cast<double>(r.f), path);
   SCC_RUN_REPORT_NUMBERS(SCC_PUT)
+  SCC_RUN_REPORT_NUMBERS_V2(SCC_PUT)
 #undef SCC_PUT
+  io::h5::write_attribute(g, "stage", r.stage, path);
   io::h5::write_attribute(g, "stop_reason", r.stop_reason, path);
   io::h5::write_attribute(g, "output", r.output, path);
   io::h5::write_attribute(g, "probes_csv", r.probes_csv, path);
@@ -121,6 +131,11 @@ void get_report(hid_t g, RunReport& r, const std::string& path) {
 #define SCC_GET(f) r.f = static_cast<decltype(r.f)>(io::h5::read_double_attribute(g, #f, path));
   SCC_RUN_REPORT_NUMBERS(SCC_GET)
 #undef SCC_GET
+#define SCC_GET(f) \
+  r.f = has_attribute(g, #f) ? static_cast<decltype(r.f)>(io::h5::read_double_attribute(g, #f, path)) : decltype(r.f){};
+  SCC_RUN_REPORT_NUMBERS_V2(SCC_GET)
+#undef SCC_GET
+  if (has_attribute(g, "stage")) r.stage = io::h5::read_string_attribute(g, "stage", path);
   r.stop_reason = io::h5::read_string_attribute(g, "stop_reason", path);
   r.output = io::h5::read_string_attribute(g, "output", path);
   r.probes_csv = io::h5::read_string_attribute(g, "probes_csv", path);
@@ -177,6 +192,7 @@ void Scene::Impl::write_checkpoint(const std::string& path) const {
       for (std::size_t k = 0; k < walls.size(); ++k) {
         Handle w = io::h5::create_group(g.get(), index_name(k), tmp);
         io::h5::write_attribute(w.get(), "name", walls[k].def.name, tmp);
+        io::h5::write_attribute(w.get(), "removed", std::int64_t{walls[k].removed}, tmp);
         put(w.get(), "members", walls[k].members, tmp);
         put_vec(w.get(), "displacement", walls[k].displacement, tmp);
         put_vec(w.get(), "velocity", walls[k].velocity, tmp);
@@ -225,6 +241,46 @@ void Scene::Impl::write_checkpoint(const std::string& path) const {
         put_report(f.get(), finished[k], tmp);
       }
     }
+    {
+      Handle g = io::h5::create_group(file.get(), "inlets", tmp);
+      for (std::size_t k = 0; k < inlets.size(); ++k) {
+        Handle h = io::h5::create_group(g.get(), index_name(k), tmp);
+        const InletTotals& t = inlets[k].totals;
+        io::h5::write_attribute(h.get(), "name", inlets[k].name, tmp);
+        io::h5::write_attribute(h.get(), "poured", t.poured, tmp);
+        io::h5::write_attribute(h.get(), "particles", std::int64_t{t.particles}, tmp);
+        io::h5::write_attribute(h.get(), "owed", t.owed, tmp);
+        io::h5::write_attribute(h.get(), "asked", t.asked, tmp);
+        io::h5::write_attribute(h.get(), "t_first", t.t_first, tmp);
+        io::h5::write_attribute(h.get(), "t_last", t.t_last, tmp);
+      }
+    }
+    {
+      Handle g = io::h5::create_group(file.get(), "outlets", tmp);
+      for (std::size_t k = 0; k < outlets.size(); ++k) {
+        Handle h = io::h5::create_group(g.get(), index_name(k), tmp);
+        io::h5::write_attribute(h.get(), "name", outlets[k].name, tmp);
+        io::h5::write_attribute(h.get(), "volume", outlets[k].totals.volume, tmp);
+        io::h5::write_attribute(h.get(), "particles", std::int64_t{outlets[k].totals.particles}, tmp);
+      }
+    }
+    {
+      Handle g = io::h5::create_group(file.get(), "sequence", tmp);
+      io::h5::write_attribute(g.get(), "output", sequence.output, tmp);
+      io::h5::write_attribute(g.get(), "frames", std::int64_t{sequence.frames}, tmp);
+      io::h5::write_attribute(g.get(), "last_frame", sequence.last_frame, tmp);
+      io::h5::write_attribute(g.get(), "first_stage", std::int64_t{sequence.first_stage}, tmp);
+      Handle sg = io::h5::create_group(g.get(), "stages", tmp);
+      for (std::size_t k = 0; k < sequence.stages.size(); ++k) {
+        const io::StageRecord& r = sequence.stages[k];
+        Handle h = io::h5::create_group(sg.get(), index_name(k), tmp);
+        io::h5::write_attribute(h.get(), "name", r.name, tmp);
+        io::h5::write_attribute(h.get(), "t_start", r.t_start, tmp);
+        io::h5::write_attribute(h.get(), "t_end", r.t_end, tmp);
+        io::h5::write_attribute(h.get(), "first_frame", std::int64_t{r.first_frame}, tmp);
+        io::h5::write_attribute(h.get(), "frames", std::int64_t{r.frames}, tmp);
+      }
+    }
     io::h5::check(file.reset(), "cannot close file", tmp);
   } catch (...) {
     std::error_code ec;
@@ -247,7 +303,8 @@ void Scene::Impl::read_checkpoint(const std::string& path) {
   const hid_t m = meta.get();
   if (!io::h5::has_link(file.get(), "particles") || io::h5::read_string_attribute(m, "format", path) != "sccflow-checkpoint")
     throw IoError("restart: not an sccflow checkpoint", path);
-  if (io::h5::read_int_attribute(m, "version", path) != kVersion)
+  const std::int64_t version = io::h5::read_int_attribute(m, "version", path);
+  if (version != kVersion && version != 1)
     throw IoError("restart: checkpoint format version " + std::to_string(io::h5::read_int_attribute(m, "version", path)) +
                       ", this sccflow reads version " + std::to_string(kVersion),
                   path);
@@ -290,8 +347,16 @@ void Scene::Impl::read_checkpoint(const std::string& path) {
     Handle w = io::h5::open_group(wg.get(), index_name(k), path);
     if (io::h5::read_string_attribute(w.get(), "name", path) != walls[k].def.name) mismatch("wall " + walls[k].def.name);
     const auto count = io::h5::dataset_dims(w.get(), "members", path).at(0);
-    if (count != walls[k].members.size()) mismatch("members of wall " + walls[k].def.name);
+    // A wall taken away since (remove_wall between stages) has no members in the checkpoint.
+    const bool removed = has_attribute(w.get(), "removed") && io::h5::read_int_attribute(w.get(), "removed", path) != 0;
+    if (removed && count != 0) mismatch("wall " + walls[k].def.name + " removed but with members");
+    if (!removed && count != walls[k].members.size()) mismatch("members of wall " + walls[k].def.name);
+    if (walls[k].removed && !removed) mismatch("wall " + walls[k].def.name + " was removed before the checkpoint's run");
     get(w.get(), "members", walls[k].members, count, path);
+    if (removed) {
+      walls[k].removed = true;
+      walls[k].initial.clear();
+    }
     walls[k].displacement = get_vec(w.get(), "displacement", path);
     walls[k].velocity = get_vec(w.get(), "velocity", path);
   }
@@ -353,12 +418,66 @@ void Scene::Impl::read_checkpoint(const std::string& path) {
     get_report(f.get(), finished[k], path);
   }
 
+  // Casting (version 2): inlet and outlet totals, the sequence.
+  inlets.clear();
+  outlets.clear();
+  sequence = Sequence{};
+  if (io::h5::has_link(file.get(), "inlets")) {
+    Handle g = io::h5::open_group(file.get(), "inlets", path);
+    for (const auto& name : io::h5::link_names(g.get(), path)) {
+      Handle h = io::h5::open_group(g.get(), name, path);
+      InletState st;
+      st.name = io::h5::read_string_attribute(h.get(), "name", path);
+      st.totals.poured = io::h5::read_double_attribute(h.get(), "poured", path);
+      st.totals.particles = io::h5::read_int_attribute(h.get(), "particles", path);
+      st.totals.owed = io::h5::read_double_attribute(h.get(), "owed", path);
+      st.totals.asked = io::h5::read_double_attribute(h.get(), "asked", path);
+      st.totals.t_first = io::h5::read_double_attribute(h.get(), "t_first", path);
+      st.totals.t_last = io::h5::read_double_attribute(h.get(), "t_last", path);
+      inlets.push_back(std::move(st));
+    }
+  }
+  if (io::h5::has_link(file.get(), "outlets")) {
+    Handle g = io::h5::open_group(file.get(), "outlets", path);
+    for (const auto& name : io::h5::link_names(g.get(), path)) {
+      Handle h = io::h5::open_group(g.get(), name, path);
+      OutletState st;
+      st.name = io::h5::read_string_attribute(h.get(), "name", path);
+      st.totals.volume = io::h5::read_double_attribute(h.get(), "volume", path);
+      st.totals.particles = io::h5::read_int_attribute(h.get(), "particles", path);
+      outlets.push_back(std::move(st));
+    }
+  }
+  if (io::h5::has_link(file.get(), "sequence")) {
+    Handle g = io::h5::open_group(file.get(), "sequence", path);
+    sequence.output = io::h5::read_string_attribute(g.get(), "output", path);
+    sequence.frames = static_cast<int>(io::h5::read_int_attribute(g.get(), "frames", path));
+    sequence.last_frame = io::h5::read_double_attribute(g.get(), "last_frame", path);
+    sequence.first_stage = static_cast<int>(io::h5::read_int_attribute(g.get(), "first_stage", path));
+    Handle sg = io::h5::open_group(g.get(), "stages", path);
+    for (const auto& name : io::h5::link_names(sg.get(), path)) {
+      Handle h = io::h5::open_group(sg.get(), name, path);
+      io::StageRecord r;
+      r.name = io::h5::read_string_attribute(h.get(), "name", path);
+      r.t_start = io::h5::read_double_attribute(h.get(), "t_start", path);
+      r.t_end = io::h5::read_double_attribute(h.get(), "t_end", path);
+      r.first_frame = static_cast<int>(io::h5::read_int_attribute(h.get(), "first_frame", path));
+      r.frames = static_cast<int>(io::h5::read_int_attribute(h.get(), "frames", path));
+      sequence.stages.push_back(std::move(r));
+    }
+  }
+
   // Commit: the particles replace the scene's; the lists are rebuilt from x_list before the next
   // step (the same pairs in the same order as the run that wrote the checkpoint had).
   p = std::move(q);
   lists_valid = false;
   lists_hidden = false;
   if (valid) build_lists(p.x_list);
+  for (const auto& w : walls)
+    if (w.removed) {
+      compute_bounds();  // without the walls taken away before the checkpoint
+      break;
+    }
   restored = true;
 }
 

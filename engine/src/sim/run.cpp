@@ -148,6 +148,21 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step, const ProbeSp
                  "(then: %s; now: %s)\n", text(R.parameters).c_str(), text(d.parameters).c_str());
   }
   const double wall0 = omp_get_wtime();
+  Sequence& seq = s.sequence;
+  // A staged sequence: this run writes on in the file of the scene's previous run. Its first frame
+  // replaces that run's last one when they fall on the same time (the scene changed between the
+  // stages: the file shows it as it is now; readers refuse two frames at one time).
+  int keep_frames = 0;
+  if (d.append && !resume) {
+    if (d.output.empty()) throw ConfigError("run.append: expected an output file to write on in, got none");
+    if (seq.output.empty())
+      throw ConfigError("run.append: the scene's previous run wrote no output file (append continues the file of the "
+                        "previous scene:run; give the first stage output = \"" + d.output + "\" without append)");
+    if (seq.output != d.output)
+      throw ConfigError("run.append: expected the previous run's output \"" + seq.output + "\", got \"" + d.output + "\"");
+    keep_frames = seq.frames - (seq.last_frame >= s.clock.time ? 1 : 0);
+  }
+  if (!s.inlet_defs.empty() && !resume) s.check_inlets(std::min(s.def.dt_max, s.clock.dt_limit));
   s.retries_override = d.on_fault == "stop" ? 0 : -1;
   if (!resume) {
     R = RunState{};
@@ -156,16 +171,46 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step, const ProbeSp
     R.step0 = s.clock.steps;
     R.next_frame = s.clock.time + d.output_every;
     R.next_checkpoint = d.checkpoint_every > 0 ? s.clock.time + d.checkpoint_every : HUGE_VAL;
+    io::StageRecord stage;
+    stage.name = d.stage.empty() ? "stage " + std::to_string(call + 1) : d.stage;
+    stage.t_start = stage.t_end = s.clock.time;
+    stage.first_frame = d.output.empty() ? -1 : keep_frames;
+    if (!d.append) seq.first_stage = static_cast<int>(seq.stages.size());
+    else if (keep_frames < seq.frames && !seq.stages.empty()) seq.stages.back().frames -= 1;  // its last frame is replaced
+    seq.stages.push_back(stage);
+    R.totals.stage = stage.name;
   }
   R.parameters = d.parameters;
   R.in_progress = true;
   RunReport& rep = R.totals;
   rep.restarted = resume;
+  // The stages this run's file holds, with this one's end and frame count so far.
+  auto stages_of_file = [&] {
+    io::StageRecord& cur = seq.stages.back();
+    cur.t_end = s.clock.time;
+    cur.frames = cur.first_frame < 0 ? 0 : R.frames - cur.first_frame;
+    return std::vector<io::StageRecord>(seq.stages.begin() + seq.first_stage, seq.stages.end());
+  };
+  struct Running {  // the scene may not change while it runs (also on the error path)
+    bool& flag;
+    explicit Running(bool& f) : flag(f) { flag = true; }
+    ~Running() { flag = false; }
+  } running_guard(s.running);
   std::optional<io::RunWriter> writer;
   if (!d.output.empty()) {
     if (resume) {
       writer.emplace(d.output, io::RunWriter::Continue{R.frames});
       writer->set_attribute("status", "running");
+    } else if (d.append) {
+      writer.emplace(d.output, io::RunWriter::Continue{keep_frames});
+      writer->set_attribute("status", "running");
+      writer->set_attribute("stage", seq.stages.back().name);
+      writer->set_attribute("particles", double(s.p.size()));
+      writer->set_attribute("fluid_particles", double(s.fluid_count));
+      write_frame(*writer, *this, s.need_rheology);
+      R.frames = writer->frames();
+      R.last_frame = s.clock.time;
+      writer->set_stages(stages_of_file());
     } else {
       writer.emplace(d.output, d.case_name, s.def.dim, s.def.spacing);
       for (const auto& [k, v] : d.parameters) writer->set_parameter(k, v);
@@ -177,6 +222,8 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step, const ProbeSp
       write_frame(*writer, *this, s.need_rheology);
       R.frames = writer->frames();
       R.last_frame = s.clock.time;
+      writer->set_attribute("stage", seq.stages.back().name);
+      writer->set_stages(stages_of_file());
     }
   }
   std::optional<io::CsvSeries> csv;
@@ -228,6 +275,8 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step, const ProbeSp
       rep.rejected += st.rejected;
       rep.neighbour_builds += st.neighbour_rebuild;
       rep.removed += st.removed;
+      rep.poured += st.poured;
+      rep.drained += st.drained;
       rep.t_neighbours += st.t_neighbours;
       rep.t_rheology += st.t_rheology;
       rep.t_viscosity += st.t_viscosity;
@@ -316,12 +365,24 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step, const ProbeSp
   rep.time = s.clock.time;
   if (writer) {
     // The final state, unless it is the last frame already (a repeated time confuses readers).
-    if (writer->frames() == 0 || s.clock.time > R.last_frame) write_frame(*writer, *this, s.need_rheology);
+    if (writer->frames() == 0 || s.clock.time > R.last_frame) {
+      write_frame(*writer, *this, s.need_rheology);
+      R.last_frame = s.clock.time;
+    }
     R.frames = writer->frames();
     rep.frames = R.frames;
     rep.output = writer->path();
   }
   rep.probe_rows = R.probe_rows;
+  stages_of_file();  // this stage's end time and frames
+  if (writer) {
+    seq.output = d.output;
+    seq.frames = R.frames;
+    seq.last_frame = R.last_frame;
+  } else {
+    seq.output.clear();
+    seq.frames = 0;
+  }
   R.in_progress = false;
   rep.wall_time = R.wall_before + omp_get_wtime() - wall0;
   s.finished.push_back(rep);
@@ -332,10 +393,18 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step, const ProbeSp
   }
   rep.wall_time = R.wall_before + omp_get_wtime() - wall0;
   if (writer) {
+    writer->set_stages(stages_of_file());
     writer->set_attribute("status", "finished: " + rep.stop_reason);
     writer->set_attribute("steps", double(rep.steps));
     writer->set_attribute("removed_particles", double(s.removed_count));
     writer->set_attribute("removed_volume_m3", s.removed_volume);
+    if (!s.inlets.empty() || !s.outlets.empty()) {
+      double poured = 0, drained = 0;
+      for (const auto& in : s.inlets) poured += in.totals.poured;
+      for (const auto& out : s.outlets) drained += out.totals.volume;
+      writer->set_attribute("poured_volume_m3", poured);
+      writer->set_attribute("drained_volume_m3", drained);
+    }
     writer->close(rep.wall_time);
   }
   if (s.progress_line_open) std::fputc('\n', stderr);

@@ -50,6 +50,11 @@ Scene::~Scene() = default;
 
 const SceneDef& Scene::def() const { return impl_->def; }
 
+void Scene::Impl::check_not_running(const char* what) const {
+  if (running)
+    throw ConfigError(std::string(what) + ": not allowed while a run is going; change the scene between scene:run calls");
+}
+
 void Scene::Impl::check_not_initialized(const char* what) const {
   if (initialized) throw ConfigError(std::string(what) + ": the scene has already started running; add everything before the first step");
 }
@@ -163,6 +168,7 @@ void Scene::Impl::add_fluid_running(int material, std::span<const Vec3> position
   // A script continued from a checkpoint passes again through the additions made before the run
   // the checkpoint was written in: they are in the restored state already.
   if (replaying()) return;
+  check_not_running("add fluid");
   if (material < 0 || material >= static_cast<int>(materials.size()))
     throw ConfigError(expected("add fluid: material id", "an existing material", material));
   if (!velocity.allFinite()) throw ConfigError("add fluid: velocity: expected finite numbers");
@@ -195,6 +201,10 @@ void Scene::Impl::add_fluid_running(int material, std::span<const Vec3> position
                                                             : "wall '" + walls[p.wall[j]].def.name + "' particle") +
                         " at " + format_vec(all[j]) + " (closer than 0.5 l0)");
     }
+  append_fluid(material, x, velocity);
+}
+
+std::size_t Scene::Impl::append_fluid(int material, std::span<const Vec3> x, const Vec3& velocity) {
   const std::size_t first = p.append(x.size());
   const auto rest = rheology::evaluate(materials[material].law, rheology::PointState{});
   for (std::size_t k = 0; k < x.size(); ++k) {
@@ -212,6 +222,18 @@ void Scene::Impl::add_fluid_running(int material, std::span<const Vec3> position
   }
   fluid_count += static_cast<long>(x.size());
   lists_valid = false;
+  return first;
+}
+
+void Scene::Impl::compute_bounds() {
+  has_bounds = false;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] != ParticleKind::fluid) {
+      if (!has_bounds) bounds = Aabb{p.position[i], p.position[i]};
+      bounds.lo = bounds.lo.cwiseMin(p.position[i]);
+      bounds.hi = bounds.hi.cwiseMax(p.position[i]);
+      has_bounds = true;
+    }
 }
 
 void Scene::initialize() {
@@ -222,8 +244,8 @@ void Scene::initialize() {
   const double l0 = d.spacing;
   s.fluid_count = 0;
   for (auto k : p.kind) s.fluid_count += k == ParticleKind::fluid;
-  if (s.fluid_count == 0)
-    throw ConfigError("scene: no fluid particles (fill a region with a material before running)");
+  if (s.fluid_count == 0 && s.inlet_defs.empty())
+    throw ConfigError("scene: no fluid particles (fill a region with a material, or add an inlet, before running)");
   if (d.threads > 0) omp_set_num_threads(d.threads);
   s.lc = mps::ideal_lattice(d.dim, l0, d.re_density * l0, d.re_laplacian * l0);
 
@@ -234,7 +256,13 @@ void Scene::initialize() {
   double rho_sum = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.kind[i] == ParticleKind::fluid) rho_sum += p.density[i];
-  s.wall_density = rho_sum / double(s.fluid_count);
+  if (s.fluid_count > 0) {
+    s.wall_density = rho_sum / double(s.fluid_count);
+  } else {  // an empty form filled by inlets: the mean density of what they pour
+    rho_sum = 0;
+    for (const auto& in : s.inlet_defs) rho_sum += s.materials[in.material].density;
+    s.wall_density = rho_sum / double(s.inlet_defs.size());
+  }
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.kind[i] != ParticleKind::fluid) p.density[i] = s.wall_density;
 
@@ -258,14 +286,7 @@ void Scene::initialize() {
 
   // Bounds of the boundary particles at the start: fluid found outside them (less on the up axis,
   // where tops may be open) has left the formwork.
-  s.has_bounds = false;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.kind[i] != ParticleKind::fluid) {
-      if (!s.has_bounds) s.bounds = Aabb{p.position[i], p.position[i]};
-      s.bounds.lo = s.bounds.lo.cwiseMin(p.position[i]);
-      s.bounds.hi = s.bounds.hi.cwiseMax(p.position[i]);
-      s.has_bounds = true;
-    }
+  s.compute_bounds();
 
   s.p.active.assign(p.size(), 1);
   s.update_walls(0.0, 0.0);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "scc/core/error.hpp"
+#include "scc/io/run_writer.hpp"
 #include "scc/mps/kernel.hpp"
 #include "scc/mps/neighbours.hpp"
 #include "scc/sim/scene.hpp"
@@ -22,6 +23,29 @@ struct WallState {
   std::vector<std::int32_t> members; // particle indices
   std::vector<Vec3> initial;         // initial positions of the members
   Vec3 velocity{0, 0, 0};            // current velocity (uniform over the wall)
+  bool removed = false;              // taken away between stages (Scene::remove_wall): no members
+};
+
+// The totals of an inlet or outlet, found by name: the definitions are the script's and may be
+// added later in the script than the checkpoint was read (a restart replays the stages), so the
+// states are kept apart and matched by name.
+struct InletState {
+  std::string name;
+  InletTotals totals;
+};
+struct OutletState {
+  std::string name;
+  OutletTotals totals;
+};
+
+// The runs of the scene as stages of one sequence: the output file the last run wrote (a run with
+// RunDef::append writes on in it) and every stage's name and times.
+struct Sequence {
+  std::string output;        // HDF5 file of the last run ("" = none)
+  int frames = 0;            // frames in it
+  double last_frame = -std::numeric_limits<double>::infinity();  // s, time of its last frame
+  int first_stage = 0;       // index in `stages` of the run that started the file
+  std::vector<io::StageRecord> stages;  // one per run begun (first_frame = -1 without output)
 };
 
 // A rigid cluster of fluid particles (a coarse-aggregate particle of DPMP / SI/DPMP): the
@@ -81,6 +105,9 @@ struct State {
                                    // the positions of the last build)
   RunState run;                    // the run in progress
   std::vector<RunReport> finished; // reports of the runs that ended (a restart returns them)
+  std::vector<InletState> inlets;  // totals per inlet (casting)
+  std::vector<OutletState> outlets;
+  Sequence sequence;               // stages and the sequence's output file
 };
 
 // What a rejected step restores: the registry's state fields, wall and body poses, the clock.
@@ -97,6 +124,10 @@ struct Scene::Impl : State {
   SceneDef def;
   std::vector<MaterialDef> materials;
   std::vector<RebarRestraintDef> restraints;
+  std::vector<InletDef> inlet_defs;    // by inlet id (sim/casting.cpp)
+  std::vector<OutletDef> outlet_defs;  // by outlet id
+  bool running = false;                // inside Scene::run: the scene may not be changed
+  std::vector<char> inlet_warned;      // a blocked exit was reported (once per inlet)
   mps::Domain domain;
   mps::LatticeConstants lc;
   mps::NeighbourList nbr;
@@ -127,7 +158,27 @@ struct Scene::Impl : State {
   std::vector<std::int32_t> escaped;    // fluid that went over the top of the formwork this step
 
   void check_not_initialized(const char* what) const;
+  void check_not_running(const char* what) const;
   void add_fluid_running(int material, std::span<const Vec3> positions, const Vec3& velocity);
+  // Appends fluid particles (already checked) with the law's viscosity at rest; returns the first.
+  std::size_t append_fluid(int material, std::span<const Vec3> x, const Vec3& velocity);
+  // Casting (sim/casting.cpp).
+  InletState& inlet_state(int k);
+  OutletState& outlet_state(int k);
+  const InletState* find_inlet_state(int k) const;
+  const OutletState* find_outlet_state(int k) const;
+  // The exit's lattice points of inlet k with its exit centre at c.
+  std::vector<Vec3> exit_points(int k, const Vec3& c) const;
+  Vec3 inlet_centre(int k, double t) const;
+  // At a run's start (only < 0) or for inlet `only`: exits inside, not into a wall, rates feasible.
+  void check_inlets(double dt, int only = -1);
+  void pour_inlets(double t, double dt, StepReport& rep);  // after an accepted step
+  // The free points of a layer become particles (the place a two-phase inlet would split them).
+  void emit_layer(int k, const std::vector<Vec3>& points, const Vec3& velocity);
+  void drain_outlets(StepReport& rep);  // after an accepted step
+  // Takes out the particles with mask[i] != 0 (walls and bodies keep their members).
+  void erase_particles(const std::vector<std::uint8_t>& mask);
+  void compute_bounds();  // has_bounds and bounds from the boundary particles
   // True while a script continued from a checkpoint has not yet reached the run the checkpoint
   // was written in (or after): a change it makes to the scene is in the restored state already.
   bool replaying() const { return restored && run_calls < run.begun; }

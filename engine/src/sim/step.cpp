@@ -61,6 +61,9 @@ StepReport Scene::step() {
     try {
       StepReport rep = s.advance(dt);
       s.remove_escaped(rep);
+      // Casting: after the step has been accepted, so a rejected attempt has nothing to undo.
+      s.drain_outlets(rep);
+      s.pour_inlets(s.clock.time, dt, rep);
       rep.rejected = rejected;
       s.clock.dt_limit = std::min(s.def.dt_max, s.clock.dt_limit * s.def.dt_growth);
       return rep;
@@ -100,6 +103,16 @@ StepReport Scene::Impl::advance(double dt) {
   StepReport rep;
   double t0 = omp_get_wtime();
   if (s.any_motion) s.update_walls(s.clock.time + dt, dt);  // fixed walls: no moving-wall stage
+  if (s.fluid_count == 0) {  // an empty form waiting for its inlets: only the clock and the walls move
+    s.clock.time += dt;
+    s.clock.steps += 1;
+    s.clock.dt_last = dt;
+    rep.step = s.clock.steps;
+    rep.time = s.clock.time;
+    rep.dt = dt;
+    rep.t_other = omp_get_wtime() - t0;
+    return rep;
+  }
 
   const long n = static_cast<long>(s.p.size());
   rep.neighbour_rebuild = s.update_neighbours(dt * s.max_speed_start);

@@ -190,15 +190,10 @@ void Scene::Impl::remove_escaped(StepReport& rep) {
     }
     ++removed_count;
   }
-  const auto map = p.erase(mask);
-  for (auto& w : walls)
-    for (auto& m : w.members) m = map[m];
-  for (auto& b : bodies)
-    for (auto& m : b.members) m = map[m];
+  erase_particles(mask);
   fluid_count -= static_cast<long>(escaped.size());
   rep.removed = static_cast<int>(escaped.size());
   escaped.clear();
-  lists_valid = false;
 }
 
 }  // namespace scc

@@ -7,6 +7,8 @@
 //                   created (string, ISO time), wall_time_s (double, set at close; 0 while running),
 //                   frames_directory (string), plus any attribute given with set_attribute()
 //     /meta/parameters (group) one string attribute per parameter (name = value as given)
+//     /meta/stages/NNNNN (groups, a staged sequence) attributes name (string), t_start, t_end (s),
+//                   first_frame, frames (int): the runs that wrote this file, in order
 //     /frames/NNNNN  an external link to the root group of <stem>.frames/NNNNN.h5
 //   <stem>.frames/NNNNN.h5  one frame: attributes time (double), step (int); datasets
 //        position (N x 3 double), velocity (N x 3 double), pressure (N double), kind (N int8)
@@ -41,6 +43,14 @@ struct FrameView {
   std::vector<ScalarField> extra;
 };
 
+// One run of a staged sequence written into this file (RunDef::append).
+struct StageRecord {
+  std::string name;
+  double t_start = 0, t_end = 0;  // s, simulated (t_end = t_start while the stage runs)
+  int first_frame = 0;            // index of the stage's first frame in the file
+  int frames = 0;                 // frames the stage wrote
+};
+
 class RunWriter {
  public:
   // Creates (truncates) `path` (.h5) and `path` with .xmf. Throws IoError naming the path.
@@ -57,6 +67,8 @@ class RunWriter {
   void set_attribute(const std::string& name, const std::string& value);
   void set_attribute(const std::string& name, double value);
   void set_parameter(const std::string& name, const std::string& value);
+  // The stages of the sequence the file holds (all of them, replacing those set before).
+  void set_stages(const std::vector<StageRecord>& stages);
   void write_frame(const FrameView& frame);
   void close(double wall_time_s);  // writes wall time, final flush; idempotent
 

@@ -14,6 +14,7 @@
 #include "scc/core/types.hpp"
 #include "scc/rheology/law.hpp"
 #include "scc/rheology/rebar_restraint.hpp"
+#include "scc/sim/casting.hpp"
 #include "scc/sim/particles.hpp"
 
 namespace scc {
@@ -138,6 +139,8 @@ struct StepReport {
   int surface_particles = 0;
   bool neighbour_rebuild = false;  // the neighbour lists were rebuilt in this step
   int removed = 0;        // fluid particles that went over the top of the formwork, taken out
+  int poured = 0;         // fluid particles poured by inlets after the step
+  int drained = 0;        // fluid particles taken out by outlets after the step
   int rejected = 0;       // attempts of this step rejected before it succeeded (dt halved each time)
   double max_speed = 0;   // m/s, fluid, after the step
   double kinetic_energy = 0;  // J (per metre depth in 2D)
@@ -173,7 +176,10 @@ struct StepReport {
     "a failed step (solver, NaN, runaway or jumping particle): retry it with half the dt (up to the scene's "      \
     "max_retries) or stop at once; either way a run that stops writes its last good state as a frame")            \
   X(std::string, restart, "", "-", any(),                                                                          \
-    "continue from this checkpoint (sccflow --restart FILE): the first run reads it, runs it finished are skipped")
+    "continue from this checkpoint (sccflow --restart FILE): the first run reads it, runs it finished are skipped") \
+  X(std::string, stage, "", "-", any(), "name of this run as a stage of a sequence, in the metadata (empty: \"stage N\")") \
+  X(bool, append, false, "-", any(),                                                                               \
+    "write on in the output file of the scene's previous run (one HDF5 sequence over the stages; docs/casting.md)")
 
 inline constexpr ParamAlias kRunAliases[] = {{"every", "output_every"}};
 
@@ -195,6 +201,9 @@ struct RunReport {
   long rejected = 0;       // step attempts rejected and retried with a smaller dt
   long neighbour_builds = 0;  // steps that rebuilt the neighbour lists
   long removed = 0;           // fluid particles taken out of the run (went over the formwork's top)
+  long poured = 0;            // fluid particles poured by inlets in the run
+  long drained = 0;           // fluid particles taken out by outlets in the run
+  std::string stage;          // the stage name (RunDef::stage or "stage N")
   double t_neighbours = 0, t_rheology = 0, t_viscosity = 0, t_pressure = 0, t_other = 0;
   std::vector<std::string> probe_columns;     // "t" and the probe columns (empty: no probes)
   std::vector<std::vector<double>> probe_rows;  // one row per sample, in the columns' order
@@ -248,6 +257,29 @@ class Scene {
   Vec3 body_centre(int body) const;
   Vec3 body_velocity(int body) const;
   Vec3 body_angular_velocity(int body) const;
+
+  // Casting (sim/casting.cpp, docs/casting.md): allowed before the first run and between runs, not
+  // while a run is going (ConfigError).
+  int add_inlet(const InletDef& def);                 // returns the inlet id
+  int inlet_id(const std::string& name) const;        // -1 if unknown
+  int inlet_count() const;
+  const InletDef& inlet(int id) const;
+  void set_inlet(int id, const InletDef& def);        // a changed definition (same name)
+  InletTotals inlet_totals(int id) const;
+  int add_outlet(const OutletDef& def);               // returns the outlet id
+  int outlet_id(const std::string& name) const;       // -1 if unknown
+  int outlet_count() const;
+  const OutletDef& outlet(int id) const;
+  OutletTotals outlet_totals(int id) const;
+  // Takes a wall's particles out of a scene that has started (a gate or a form panel taken away
+  // between stages). Returns the fluid particles within 1.5 l0 of its first layer (what rested on
+  // it); with warn, a count > 0 is also reported on stderr. Refused for a wall with bars' restraint.
+  long remove_wall(int wall, bool warn = true);
+  bool wall_removed(int wall) const;
+  // Lattice points with no fluid particle within `radius` (m): the unfilled part of a region
+  // given as its lattice points (scene:lattice_points), for voids behind bars or in corners.
+  long unfilled(std::span<const Vec3> points, double radius) const;
+  double fluid_volume() const;  // fluid particles x l0^dim (m^3; m^2 in 2D)
 
   // Makes the scene ready: n0 and lambda from an ideal lattice, neighbour structure, fields.
   // Called by step() and run() on first use; throws ConfigError on an empty scene.
