@@ -1,5 +1,6 @@
 // Casting sequences (docs/casting.md): scene:inlet, scene:set_inlet, scene:outlet,
-// scene:remove_wall, scene:casting (the totals) and scene:unfilled (the void probe), and the
+// scene:remove_wall, scene:casting (the totals), scene:unfilled (the void probe), scene:spacing and
+// scene:dim (for the Lua helpers of scc.casting), and the
 // inlet and outlet handles "scc.inlet" / "scc.outlet" (read-only fields name, id).
 #include <cmath>
 #include <cstdio>
@@ -302,6 +303,18 @@ int scene_unfilled(lua_State* L) {
   return 1;
 }
 
+// scene:spacing() -> l0 (m); scene:dim() -> 2 or 3 (for Lua helpers that size things by the lattice)
+int scene_spacing(lua_State* L) {
+  SceneBox& box = check_scene(L, "scene:spacing");
+  lua_pushnumber(L, box.scene->def().spacing);
+  return 1;
+}
+int scene_dim(lua_State* L) {
+  SceneBox& box = check_scene(L, "scene:dim");
+  lua_pushinteger(L, dim_of(box));
+  return 1;
+}
+
 const luaL_Reg kInletMetamethods[] = {
     {"__index", handle_index<&kInletMetaRef>},
     {"__newindex", handle_newindex<&kInletMetaRef>},
@@ -324,6 +337,8 @@ const luaL_Reg kCastingMethods[] = {
     {"remove_wall", scene_remove_wall},
     {"casting", scene_casting},
     {"unfilled", scene_unfilled},
+    {"spacing", scene_spacing},
+    {"dim", scene_dim},
     {nullptr, nullptr},
 };
 

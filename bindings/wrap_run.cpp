@@ -39,6 +39,8 @@ void push_step_report(lua_State* L, const StepReport& r) {
   set_integer(L, "surface_particles", r.surface_particles);
   set_integer(L, "rejected", r.rejected);
   set_integer(L, "removed", r.removed);
+  set_integer(L, "poured", r.poured);
+  set_integer(L, "drained", r.drained);
   set_number(L, "max_speed", r.max_speed);
   set_number(L, "kinetic_energy", r.kinetic_energy);
   set_number(L, "t_neighbours", r.t_neighbours);
@@ -265,6 +267,9 @@ int scene_run(lua_State* L) {
   set_integer(L, "pressure_iterations", r.pressure_iterations);
   set_integer(L, "rejected", r.rejected);
   set_integer(L, "removed", r.removed);
+  set_integer(L, "poured", r.poured);
+  set_integer(L, "drained", r.drained);
+  set_string(L, "stage", r.stage.c_str());
   set_integer(L, "neighbour_builds", r.neighbour_builds);
   set_number(L, "t_neighbours", r.t_neighbours);
   set_number(L, "t_rheology", r.t_rheology);

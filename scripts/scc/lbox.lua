@@ -9,7 +9,8 @@
 --   positions     heights I-IV at x = 0.125, 0.375, 0.625, 0.875 m on the centre line y = 0.1 m
 --   zones         A-D: x in [0, .25], [.25, .5], [.5, .75], [.75, 1.0] m (the vertical room is in A);
 --                 upper/lower layer split at half the zone's mean surface height
---   gate          lifted linearly by `gate_lift` = 0.2 m within `gate_time` = 2.5 s
+--   gate          lifted linearly by `gate_lift` = 0.2 m within `gate_time` = 2.5 s, from `gate_start`
+--                 = 0 s (a staged case lets the concrete rest first: scripts/cases/lbox_staged.lua)
 --   restraint     Eq. 17 acts within reach = r + clear/2 = 26.25 mm of a bar axis: the whole gap
 local scc = require "scc"
 
@@ -29,6 +30,7 @@ M.defaults = {
   zones = {{0.0, 0.25}, {0.25, 0.5}, {0.5, 0.75}, {0.75, 1.0}},  -- m, A-D
   gate_lift = 0.2,          -- m
   gate_time = 2.5,          -- s
+  gate_start = 0.0,         -- s, the gate is lifted from this time on
   wall_slip = nil,          -- nil: no slip; or {tau_sy =, eta_s =} (Eq. 18)
   bar_slip = nil,
   restraint = nil,          -- nil: none; or {a =, b =, gamma_f =} (Eq. 17)
@@ -61,9 +63,9 @@ function M.build(material, opts)
   local box = scc.geometry.lbox{ dim = o.dim, spacing = l0, h_room = o.h_room, horizontal_top = o.horizontal_top }
   scene:walls(box.formwork, { name = "formwork", slip = o.wall_slip or "no_slip" })
   scene:solid_wall(box.gate, { name = "gate", slip = o.wall_slip or "no_slip", hidden_region = box.gate_slot })
-  local lift, T = o.gate_lift, o.gate_time
+  local lift, T, t0 = o.gate_lift, o.gate_time, o.gate_start
   scene:moving_wall("gate", { displacement = function(t)
-    local z = lift * math.min(t / T, 1.0)
+    local z = lift * math.min(math.max(t - t0, 0.0) / T, 1.0)
     if o.dim == 3 then return 0, 0, z else return 0, z end
   end })
   local bars

@@ -146,7 +146,9 @@ int Scene::add_outlet(const OutletDef& d) {
   const std::string w = "outlet '" + d.name + "'";
   if (d.material < -1 || d.material >= static_cast<int>(s.materials.size()))
     throw ConfigError(expected(w + ": material id", "an existing material", d.material));
-  if (!d.region.lo.allFinite() || !d.region.hi.allFinite()) throw ConfigError(w + ": region: expected finite corners");
+  for (int k = 0; k < s.def.dim; ++k)  // (a 2D region spans z freely)
+    if (!std::isfinite(d.region.lo[k]) || !std::isfinite(d.region.hi[k]))
+      throw ConfigError(w + ": region: expected finite corners, got " + format_vec(d.region.lo) + " .. " + format_vec(d.region.hi));
   for (int k = 0; k < s.def.dim; ++k)
     if (!(d.region.hi[k] > d.region.lo[k]))
       throw ConfigError(w + ": region: expected min < max on every axis, got " + format_vec(d.region.lo) + " .. " +
