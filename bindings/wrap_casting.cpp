@@ -1,5 +1,6 @@
 // Casting sequences (docs/casting.md): scene:inlet, scene:set_inlet, scene:outlet,
-// scene:remove_wall, scene:casting (the totals), scene:unfilled (the void probe), scene:spacing and
+// scene:remove_wall, scene:casting (the totals), scene:unfilled (the void probe), scene:fill_level
+// (the level of the concrete, not of the stream falling onto it), scene:spacing and
 // scene:dim (for the Lua helpers of scc.casting), and the
 // inlet and outlet handles "scc.inlet" / "scc.outlet" (read-only fields name, id).
 #include <cmath>
@@ -303,6 +304,21 @@ int scene_unfilled(lua_State* L) {
   return 1;
 }
 
+// scene:fill_level{ x =, y =, radius = 1.5 l0, gap = 1.5 l0 } -> m (NaN where no concrete is)
+int scene_fill_level(lua_State* L) {
+  const char* fname = "scene:fill_level";
+  SceneBox& box = check_scene(L, fname);
+  check_def_table(L, 2, fname, {"x", "y", "radius", "gap"});
+  const double l0 = box.scene->def().spacing;
+  Vec3 where(need_number(L, 2, fname, "x"), 0, 0);
+  if (dim_of(box) == 3) where.y() = need_number(L, 2, fname, "y");
+  const double radius = get_number(L, 2, fname, "radius", 1.5 * l0, Range::positive());
+  const double gap = get_number(L, 2, fname, "gap", 1.5 * l0, Range::positive());
+  const double h = protect(L, fname, [&] { return box.scene->fill_level(where, radius, gap); });
+  lua_pushnumber(L, h);
+  return 1;
+}
+
 // scene:spacing() -> l0 (m); scene:dim() -> 2 or 3 (for Lua helpers that size things by the lattice)
 int scene_spacing(lua_State* L) {
   SceneBox& box = check_scene(L, "scene:spacing");
@@ -337,6 +353,7 @@ const luaL_Reg kCastingMethods[] = {
     {"remove_wall", scene_remove_wall},
     {"casting", scene_casting},
     {"unfilled", scene_unfilled},
+    {"fill_level", scene_fill_level},
     {"spacing", scene_spacing},
     {"dim", scene_dim},
     {nullptr, nullptr},

@@ -1,6 +1,6 @@
 -- Probes that follow a cast (docs/casting.md), as probe columns for scene:run{ probes = ... } and
 -- as readers of a run's probe series afterwards:
---   casting.levels(points)            fill level (surface height) at given points, one column each
+--   casting.levels(points)            fill level (scene:fill_level) at given points, one column each
 --   casting.volumes()                 poured, in place and drained volume
 --   casting.region(scene, region, o)  a region's unfilled volume and filled share (voids behind
 --                                     bars or in corners), from its lattice points
@@ -8,16 +8,16 @@
 -- Volumes are m^3 (m^2 per metre of depth in 2D).
 local M = {}
 
--- Columns {"level_<name>", fn}: the fill level (m, surface height) at each point {x =, y =, name =}
--- (in 2D y is left out); NaN where no concrete is yet.
+-- Columns {"level_<name>", fn}: the fill level (m, scene:fill_level: the concrete's top, not the
+-- stream falling onto it) at each point {x =, y =, name =} (in 2D y is left out); NaN where no
+-- concrete is yet. opts: radius, gap (m, default 1.5 l0 each).
 function M.levels(points, opts)
   opts = opts or {}
   local cols = {}
   for k, p in ipairs(points) do
     local name = "level_" .. (p.name or tostring(k))
     cols[#cols + 1] = { name, function(s)
-      local r = opts.radius or 1.5 * s:spacing()
-      return s:surface_height{ x = p.x, y = p.y, radius = r }
+      return s:fill_level{ x = p.x, y = p.y, radius = opts.radius, gap = opts.gap }
     end }
   end
   return cols

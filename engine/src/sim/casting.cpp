@@ -573,6 +573,26 @@ long Scene::unfilled(std::span<const Vec3> points, double radius) const {
   return empty;
 }
 
+double Scene::fill_level(const Vec3& where, double radius, double gap) const {
+  const Impl& s = *impl_;
+  if (!(std::isfinite(radius) && radius > 0)) throw ConfigError(expected("fill_level: radius", "> 0 (m)", radius));
+  if (!(std::isfinite(gap) && gap > 0)) throw ConfigError(expected("fill_level: gap", "> 0 (m)", gap));
+  const int up = s.def.dim - 1;
+  std::vector<double> z;
+  for (std::size_t i = 0; i < s.p.size(); ++i) {
+    if (s.p.kind[i] != ParticleKind::fluid) continue;
+    Vec3 d = s.domain.delta(where, s.p.position[i]);
+    d[up] = 0;
+    if (s.def.dim == 2) d.z() = 0;
+    if (d.norm() <= radius) z.push_back(s.p.position[i][up]);
+  }
+  if (z.empty()) return NAN;
+  std::sort(z.begin(), z.end());
+  std::size_t k = 0;
+  while (k + 1 < z.size() && z[k + 1] - z[k] <= gap) ++k;
+  return z[k] + 0.5 * s.def.spacing;
+}
+
 double Scene::fluid_volume() const { return double(impl_->fluid_count) * std::pow(impl_->def.spacing, impl_->def.dim); }
 
 }  // namespace scc

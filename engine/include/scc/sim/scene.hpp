@@ -280,6 +280,10 @@ class Scene {
   // given as its lattice points (scene:lattice_points), for voids behind bars or in corners.
   long unfilled(std::span<const Vec3> points, double radius) const;
   double fluid_volume() const;  // fluid particles x l0^dim (m^3; m^2 in 2D)
+  // Fill level at a horizontal position: of the fluid particles within `radius` of the vertical line
+  // through `where`, from the lowest one up while each next one is at most `gap` (m) higher, the
+  // last one's height plus l0/2 (a falling stream above the concrete is not counted). NaN if none.
+  double fill_level(const Vec3& where, double radius, double gap) const;
 
   // Makes the scene ready: n0 and lambda from an ideal lattice, neighbour structure, fields.
   // Called by step() and run() on first use; throws ConfigError on an empty scene.
