@@ -5,8 +5,8 @@
 -- restraint). Two stages in one HDF5 sequence: "filling", "settling".
 --   sccflow scripts/cases/wall_hose.lua --threads 1                 (25 mm particles: minutes)
 --   sccflow scripts/cases/wall_hose.lua --set spacing=0.0125 --set rate=10
--- Prints the filling time (when the form's volume was poured, and when 99 % of the form's lattice
--- points held concrete), the fill level along the wall over time and the unfilled volume at the end.
+-- Prints the filling time (when the form's volume had been poured, and when 99 % of the form's
+-- lattice points held concrete), the fill level along the wall over time and the unfilled volume at the end.
 local scc = require "scc"
 local casting = require "scc.casting"
 local g = scc.geometry
@@ -14,6 +14,9 @@ local g = scc.geometry
 local l0 = scc.param("spacing", 0.025)          -- m
 local rate = scc.param("rate", 8)               -- L/s (a pump gives 3-8 L/s)
 local hose_speed = scc.param("hose_speed", 0.25)  -- m/s along the wall
+-- m/s, exit speed: faster than plug flow (0.8 m/s here), so that the poured layers leave the exit
+-- apart; at plug speed the stiff pre-yield concrete hangs from the exit as one rod and blocks it
+local exit_speed = scc.param("exit_speed", 2.0)
 local settle = scc.param("settle", 2)           -- s after the hose stops
 local bar_d = scc.param("bar_diameter", 0.012)  -- m
 local cover = scc.param("cover", 0.030)         -- m, form face to bar surface
@@ -61,7 +64,7 @@ local function hose_x(t)
   return s < span and x0 + s or x1 - (s - span)
 end
 scene:inlet{ name = "hose", material = "concrete", shape = "rectangle", width = 0.1, depth = 0.075,
-             direction = { 0, 0, -1 }, rate = rate, unit = "L/s", stop = t_fill,
+             direction = { 0, 0, -1 }, rate = rate, unit = "L/s", speed = exit_speed,
              position = function(t) return hose_x(t), T / 2, H + 0.1 end }
 print(string.format("wall %.1f x %.1f x %.1f m, %d bars of %.0f mm (cover %.0f mm); %.0f mm particles; %.1f L to pour at %g L/s: %.1f s",
                     L, T, H, #bars, bar_d * 1000, cover * 1000, l0 * 1000, whole.volume * 1000, rate, t_fill))
@@ -70,21 +73,37 @@ local points = {}
 for k = 1, 5 do points[k] = { x = L * (k - 0.5) / 5, y = T / 2, name = string.format("x%.1f", L * (k - 0.5) / 5) } end
 local probes = { every = 0.25, csv = scc.output_dir("wall_hose_probes.csv"),
                  columns = casting.columns(casting.volumes(), casting.levels(points), whole:columns()) }
-local r1 = scene:run{ t_end = t_fill, stage = "filling", output = out, every = 0.5, probes = probes, case_name = "wall_hose" }
+-- Stage 1 pours until the form's volume is in (a blocked exit pours later than rate x time).
+local r1 = scene:run{ t_end = scc.param("t_max", 3 * t_fill), stage = "filling", output = out, every = 0.5, probes = probes,
+                      case_name = "wall_hose", on_step = function() return scene:casting().poured < whole.volume end }
+scene:set_inlet("hose", { on = false })
 local r2 = scene:run{ t_end = r1.time + settle, stage = "settling", output = out, every = 0.5, probes = probes, append = true }
 
 local c = scene:casting()
-local t99 = casting.fill_time(r2, "form_filled", 0.99)
-print(string.format("filling: the form's volume was poured by t = %.2f s (%d + %d steps)", c.inlets.hose.t_last or 0 / 0,
-                    r1.steps, r2.steps))
+local t99 = casting.fill_time(r1, "form_filled", 0.99) or casting.fill_time(r2, "form_filled", 0.99)
+print(string.format("filling: %.1f L poured by t = %.2f s (%s; rate x time: %.2f s); %d + %d steps", c.poured * 1000,
+                    r1.time, r1.stop_reason == "callback" and "the form's volume" or "NOT the form's volume: t_max",
+                    t_fill, r1.steps, r2.steps))
 print(t99 and string.format("filling time: 99 %% of the form held concrete at t = %.2f s", t99)
           or "filling time: the form never held concrete at 99 % of its points")
 print("fill level along the wall [mm] (x in m):")
-local series = r2.probes
+local series = { t = {} }  -- the probe rows of both stages
+for _, r in ipairs({ r1, r2 }) do
+  for i, t in ipairs(r.probes.t) do
+    if #series.t == 0 or t > series.t[#series.t] then
+      series.t[#series.t + 1] = t
+      for _, p in ipairs(points) do
+        local k = "level_" .. p.name
+        series[k] = series[k] or {}
+        series[k][#series.t] = r.probes[k][i]
+      end
+    end
+  end
+end
 local head = "      t"
 for _, p in ipairs(points) do head = head .. string.format("  %7s", p.name) end
 print(head)
-local every = math.max(1, math.floor(#series.t / 12))
+local every = math.max(1, math.floor(#series.t / 16))
 for i = 1, #series.t, every do
   local line = string.format("%7.2f", series.t[i])
   for _, p in ipairs(points) do
