@@ -138,7 +138,22 @@ struct FillArgs {
   std::vector<geometry::Solid> exclude;
   std::vector<geometry::Bar> bars;
   std::vector<Vec3> points;
+  double requested = 0, filled = 0;  // m^3 (geometry::FillResult)
 };
+
+// "scene:fill: 700 particles of 20 mm: 5.600 L filled, 5.498 L requested (+1.9 %)"; in 2D the
+// area (the 1 m slab's volume) in cm^2.
+std::string fill_line(const char* fname, std::size_t n, const geometry::Lattice& lat, double requested,
+                      double filled) {
+  const bool plane = lat.dim == 2;
+  const double unit = plane ? 1e4 : 1e3;  // m^2 -> cm^2, m^3 -> L
+  const char* name = plane ? "cm^2" : "L";
+  char buf[256];
+  std::snprintf(buf, sizeof buf, plane ? "%s: %zu particles of %.4g mm: %.1f %s filled, %.1f %s requested (%+.1f %%)\n" : "%s: %zu particles of %.4g mm: %.3f %s filled, %.3f %s requested (%+.1f %%)\n", fname,
+                n, lat.spacing * 1e3, filled * unit, name, requested * unit, name,
+                requested > 0 ? 100 * (filled / requested - 1) : 0.0);
+  return buf;
+}
 
 // The lattice points of a fill: region at index 2, options at oi (formwork, exclude, bars; and
 // velocity when `add`). Adds them as fluid of the material at index 3 when `add`, else returns
@@ -183,7 +198,10 @@ int fill_points(lua_State* L, const char* fname, bool add) {
   geometry::Lattice lat = lattice_of(box);
   protect(L, fname, [&] {
     if (!a.formwork) a.formwork = geometry::Formwork{{*a.region}, {}, {}};
-    a.points = geometry::fill(*a.region, *a.formwork, lat, a.exclude, a.bars);
+    geometry::FillResult r = geometry::fill_region(*a.region, *a.formwork, lat, a.exclude, a.bars);
+    a.points = std::move(r.points);
+    a.requested = r.requested;
+    a.filled = r.filled;
     if (a.points.empty()) {
       const Aabb b = a.region->bounds();
       const Vec3 size = b.hi - b.lo;
@@ -194,6 +212,8 @@ int fill_points(lua_State* L, const char* fname, bool add) {
     if (add) box.scene->add_fluid(material, a.points, velocity);
   });
   if (add) {
+    std::fputs(fill_line(fname, a.points.size(), lat, a.requested, a.filled).c_str(), stdout);
+    std::fflush(stdout);
     lua_pushinteger(L, static_cast<lua_Integer>(a.points.size()));
   } else {
     const int dim = dim_of(box);
@@ -205,8 +225,19 @@ int fill_points(lua_State* L, const char* fname, bool add) {
         lua_rawseti(L, -2, ++k);
       }
   }
+  int results = 1;
+  if (!add) {  // the volumes, for the caller that fills the points (concrete.place) to report
+    lua_createtable(L, 0, 3);
+    lua_pushnumber(L, a.requested);
+    lua_setfield(L, -2, "requested");
+    lua_pushnumber(L, a.filled);
+    lua_setfield(L, -2, "filled");
+    lua_pushinteger(L, static_cast<lua_Integer>(a.points.size()));
+    lua_setfield(L, -2, "count");
+    results = 2;
+  }
   a = FillArgs{};
-  return 1;
+  return results;
 }
 
 // scene:fill(region, material, {formwork =, velocity =, exclude =, bars =}) -> count

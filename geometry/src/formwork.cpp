@@ -121,22 +121,22 @@ void check_bar(const Bar& bar, std::size_t i) {
 
 bool Formwork::contains(const Vec3& p) const { return in_any(cavity, p) && !in_any(obstacles, p); }
 
-std::vector<Vec3> lattice_points(const Lattice& lat, const Aabb& box) {
-  check_lattice(lat);
+namespace {
+
+// The index range of the lattice points in `box` (false: none); a ConfigError past kMaxLatticePoints.
+bool lattice_range(const Lattice& lat, const Aabb& box, long lo[3], long hi[3], double& count) {
   const double h = lat.spacing;
-  long lo[3] = {0, 0, 0}, hi[3] = {-1, -1, -1};
   for (int k = 0; k < 3; ++k) {
     double a = (box.lo[k] - lat.origin[k]) / h - 0.5, b = (box.hi[k] - lat.origin[k]) / h - 0.5;
-    if (!std::isfinite(a) || !std::isfinite(b) || b < a) return {};
+    if (!std::isfinite(a) || !std::isfinite(b) || b < a) return false;
     lo[k] = static_cast<long>(std::ceil(a - 1e-9));
     hi[k] = static_cast<long>(std::floor(b + 1e-9));
   }
-  const bool plane = lat.dim == 2;
-  if (plane) {
-    if (box.lo.z() > kTol || box.hi.z() < -kTol) return {};
+  if (lat.dim == 2) {
+    if (box.lo.z() > kTol || box.hi.z() < -kTol) return false;
     lo[2] = hi[2] = 0;
   }
-  double count = 1;
+  count = 1;
   for (int k = 0; k < 3; ++k) count *= std::max<long>(0, hi[k] - lo[k] + 1);
   if (count > kMaxLatticePoints) {
     const Vec3 size = box.hi - box.lo;
@@ -145,6 +145,18 @@ std::vector<Vec3> lattice_points(const Lattice& lat, const Aabb& box) {
                       format_number(h) + " m, more than " + format_number(kMaxLatticePoints) +
                       "; are the lengths and the spacing in metres?");
   }
+  return true;
+}
+
+}  // namespace
+
+std::vector<Vec3> lattice_points(const Lattice& lat, const Aabb& box) {
+  check_lattice(lat);
+  const double h = lat.spacing;
+  long lo[3] = {0, 0, 0}, hi[3] = {-1, -1, -1};
+  double count = 0;
+  if (!lattice_range(lat, box, lo, hi, count)) return {};
+  const bool plane = lat.dim == 2;
   std::vector<Vec3> pts;
   pts.reserve(static_cast<std::size_t>(count));
   for (long k = lo[2]; k <= hi[2]; ++k)
@@ -294,29 +306,102 @@ std::vector<Bar> rebar_rows(const RebarRowsDef& def) {
   return bars;
 }
 
-std::vector<Vec3> fill(const Solid& region, const Formwork& fw, const Lattice& lat, const std::vector<Solid>& exclude,
-                       const std::vector<Bar>& bars) {
+namespace {
+
+// Sub-sample points of a lattice cell (offsets from its centre in units of l0): the first
+// kCellSamples points of the R_d low-discrepancy sequence (Roberts 2018: x_n = frac(1/2 + n alpha),
+// alpha_i = phi_d^-i with phi_d the real root of x^(d+1) = x + 1). Unlike a regular sub-grid, whose
+// error for a plane parallel to a cell face repeats in every cell the plane cuts (up to half a
+// sub-step of the whole face), its projections on every axis are spread evenly, so the error of
+// a cut cell is about 1/kCellSamples whatever the offset of the plane.
+constexpr int kCellSamples = 128;
+const std::vector<Vec3>& cell_samples(int dim) {
+  static const std::vector<Vec3> sets[2] = {
+      [] {
+        const double phi = 1.32471795724474602596;  // x^3 = x + 1
+        std::vector<Vec3> u;
+        for (int n = 1; n <= kCellSamples; ++n) {
+          double a = 0.5 + n / phi, b = 0.5 + n / (phi * phi);
+          u.emplace_back(a - std::floor(a) - 0.5, b - std::floor(b) - 0.5, 0.0);
+        }
+        return u;
+      }(),
+      [] {
+        const double phi = 1.22074408460575947536;  // x^4 = x + 1
+        std::vector<Vec3> u;
+        for (int n = 1; n <= kCellSamples; ++n) {
+          Vec3 v;
+          for (int k = 0; k < 3; ++k) {
+            double a = 0.5 + n * std::pow(phi, -(k + 1));
+            v[k] = a - std::floor(a) - 0.5;
+          }
+          u.push_back(v);
+        }
+        return u;
+      }()};
+  return sets[dim == 2 ? 0 : 1];
+}
+
+}  // namespace
+
+FillResult fill_region(const Solid& region, const Formwork& fw, const Lattice& lat,
+                       const std::vector<Solid>& exclude, const std::vector<Bar>& bars) {
   check_lattice(lat);
   if (fw.cavity.empty()) throw ConfigError("formwork.cavity: expected at least one solid, got none");
   for (std::size_t i = 0; i < bars.size(); ++i) check_bar(bars[i], i);
-  const double gap = 0.5 * lat.spacing - kTol;
+  const double h = lat.spacing, gap = 0.5 * h - kTol;
+  const bool plane = lat.dim == 2;
   std::vector<Solid> keep_off = fw.obstacles;
   keep_off.insert(keep_off.end(), exclude.begin(), exclude.end());
-  std::vector<Vec3> out;
-  for (const Vec3& p : lattice_points(lat, intersect(region.bounds(), bounds_of(fw.cavity)))) {
-    if (!region.contains(p)) continue;
-    if (depth_in(fw.cavity, p).d < gap) continue;
-    bool clear = true;
-    for (const Solid& s : keep_off)
-      if (s.contains(p) || s.distance(p) < gap) {
-        clear = false;
-        break;
-      }
-    for (std::size_t i = 0; clear && i < bars.size(); ++i)
-      if (segment_distance(bars[i].a, bars[i].b, p) < bars[i].radius + gap) clear = false;
-    if (clear) out.push_back(p);
+  // In the fillable space (bars: their own cylinder).
+  auto fillable = [&](const Vec3& q) {
+    if (!region.contains(q) || !in_any(fw.cavity, q) || in_any(keep_off, q)) return false;
+    for (const Bar& b : bars)
+      if (segment_distance(b.a, b.b, q) < b.radius) return false;
+    return true;
+  };
+  // Distance from q to the nearest surface that bounds the space (a lower bound is enough: it only
+  // decides whether the cell needs sub-samples).
+  auto clearance = [&](const Vec3& q) {
+    double d = region.distance(q);
+    for (const Solid& s : fw.cavity) d = std::min(d, s.distance(q));
+    for (const Solid& s : keep_off) d = std::min(d, s.distance(q));
+    for (const Bar& b : bars) d = std::min(d, std::abs(segment_distance(b.a, b.b, q) - b.radius));
+    return d;
+  };
+  const double half_diagonal = 0.5 * h * std::sqrt(plane ? 2.0 : 3.0) + kTol;
+  const std::vector<Vec3>& samples = cell_samples(lat.dim);
+  const double cell = plane ? h * h : h * h * h;  // 2D: times the 1 m slab
+  FillResult out;
+  double inside_cells = 0;
+  // Cells whose centre is outside the region's box may still reach into it: scan half an l0 wider
+  // (the size guard as for the box itself, whose message the user can relate to the region).
+  const Aabb box = intersect(region.bounds(), bounds_of(fw.cavity));
+  long lo[3], hi[3];
+  double count = 0;
+  if (!lattice_range(lat, box, lo, hi, count)) return out;
+  for (const Vec3& p : lattice_points(lat, grow(box, 0.5 * h + kTol))) {
+    const bool centre_in = fillable(p);
+    bool take = centre_in;
+    for (std::size_t i = 0; take && i < bars.size(); ++i)
+      if (segment_distance(bars[i].a, bars[i].b, p) < bars[i].radius + gap) take = false;
+    if (take) out.points.push_back(p);
+    if (clearance(p) > half_diagonal) {
+      inside_cells += centre_in ? 1.0 : 0.0;
+      continue;
+    }
+    int hits = 0;
+    for (const Vec3& u : samples) hits += fillable(p + h * u);
+    inside_cells += hits / double(samples.size());
   }
+  out.requested = inside_cells * cell;
+  out.filled = static_cast<double>(out.points.size()) * cell;
   return out;
+}
+
+std::vector<Vec3> fill(const Solid& region, const Formwork& fw, const Lattice& lat, const std::vector<Solid>& exclude,
+                       const std::vector<Bar>& bars) {
+  return fill_region(region, fw, lat, exclude, bars).points;
 }
 
 Lbox lbox(const LboxDef& def) {

@@ -58,8 +58,24 @@ struct RebarRowsDef {
 };
 std::vector<Bar> rebar_rows(const RebarRowsDef& def);  // ConfigError on a bad field
 
-// Lattice points inside `region`, inside the formwork's cavity, at least 0.5 l0 (less 1e-9 m)
-// from the cavity boundary, from every obstacle and from each excluded solid and bar.
+// A fill holds the volume asked: a lattice point is taken when it lies in the fillable space (in
+// `region` and the formwork's cavity, outside every obstacle and excluded solid), so each particle
+// stands for its lattice cell and the cells of the points taken add up to the space's volume within
+// the cells its surface cuts (no margin to those surfaces: walls, obstacles and a gate are sampled
+// on the same lattice, outside the space, so a fluid point is still l0 from any of them). Bars are
+// sampled off the lattice: fluid keeps R + 0.5 l0 (less 1e-9 m) from each bar axis.
+struct FillResult {
+  std::vector<Vec3> points;  // the lattice points taken, in lattice order (x fastest)
+  double requested = 0;      // m^3 (2D: m^2 times the 1 m slab), the fillable space's volume
+  double filled = 0;         // m^3, points.size() * l0^dim (2D: times 1 m)
+};
+// The fillable space's volume is measured on the lattice cells: a cell its surfaces do not come
+// within half a cell diagonal of counts whole or not at all, the others by the fraction of 128
+// sub-sample points (a low-discrepancy set) inside; the bars' own cylinders (radius R) are not
+// fillable.
+FillResult fill_region(const Solid& region, const Formwork& fw, const Lattice& lat,
+                       const std::vector<Solid>& exclude = {}, const std::vector<Bar>& bars = {});
+// fill_region(...).points.
 std::vector<Vec3> fill(const Solid& region, const Formwork& fw, const Lattice& lat,
                        const std::vector<Solid>& exclude = {}, const std::vector<Bar>& bars = {});
 
