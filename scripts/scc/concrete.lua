@@ -90,7 +90,7 @@ function M.place(scene, region, def)
   if total == 0 then fail("gradation: no CA with a count > 0") end
 
   local lp = { formwork = def.formwork, exclude = def.exclude, bars = def.bars }
-  local pts = scene:lattice_points(region, lp)
+  local pts, volume = scene:lattice_points(region, lp)
   local N = #pts // dim
   if N * dim ~= #pts then fail(("lattice_points gave %d numbers, not a multiple of dim = %d"):format(#pts, dim)) end
   local lo = { math.huge, math.huge, math.huge }
@@ -207,8 +207,15 @@ function M.place(scene, region, def)
     if not index[c] then cands[#cands + 1] = c; counts[#cands] = 0; index[c] = #cands end
     counts[index[c]] = counts[index[c]] + 1
   end
+  -- every fill says what it holds against what was asked (as scene:fill does)
+  local unit, uname = dim == 3 and 1e3 or 1e4, dim == 3 and "L" or "cm^2"
+  io.write(("concrete.place: %d particles of %.4g mm (%d CA EPs, %d mortar): " .. (dim == 3 and "%.3f" or "%.1f") ..
+            " %s filled, " .. (dim == 3 and "%.3f" or "%.1f") .. " %s requested (%+.1f %%)\n")
+           :format(placed_eps + mortar, def.spacing * 1e3, placed_eps, mortar, volume.filled * unit, uname,
+                   volume.requested * unit, uname,
+                   volume.requested > 0 and 100 * (volume.filled / volume.requested - 1) or 0))
   return { points = N, target = target, ca_eps = placed_eps, mortar = mortar, fraction = placed_eps / N,
-           bodies = bodies, skipped = skipped, seed = seed, method = g.method,
+           volume = volume, bodies = bodies, skipped = skipped, seed = seed, method = g.method,
            measures = #cands > 0 and gradation.measure(cands, counts) or nil }
 end
 

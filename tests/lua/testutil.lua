@@ -1,6 +1,16 @@
--- Helpers shared by the Lua tests that drive the sccflow program: files in and out, and one run
--- of the program with its exit code and output.
+-- Helpers shared by the Lua tests: files in and out, one run of the sccflow program with its exit
+-- code and output, and `fails` for the error messages.
 local M = {}
+
+-- fn() must raise an error whose message holds `expected` (plain text); returns the message. A
+-- failure is reported at the line of the call (as scc.expect's are).
+function M.fails(fn, expected)
+  local ok, err = pcall(fn)
+  if ok then error(expected .. ": expected an error, got none", 2) end
+  err = tostring(err)
+  if not err:find(expected, 1, true) then error(("error %q does not contain %q"):format(err, expected), 2) end
+  return err
+end
 
 function M.write(path, text)
   local f = assert(io.open(path, "w"))
