@@ -4,6 +4,8 @@
 -- checkpoint tables and a missing checkpoint file give clear errors.
 local scc = require "scc"
 local util = require "testutil"
+local E = scc.expect
+local fails = util.fails
 local sccflow = util.sccflow()
 local write, read = util.write, util.read
 
@@ -37,38 +39,36 @@ f:write(("restarted %s steps %d\n"):format(tostring(r.restarted), r.steps))
 f:close()
 ]])
 
-local ref, cut = tmp .. "_ref", tmp .. "_cut"
-os.execute(("mkdir -p %q %q"):format(ref, cut))
-local code, _, err = run(("%q --quiet --set dir=%s"):format(case, ref))
-assert(code == 0, err)
-code, _, err = run(("%q --quiet --set dir=%s --set fail_at=0.065"):format(case, cut))
-assert(code == 1 and err:find("stopped at", 1, true), "the cut run should fail in its second run: " .. tostring(err))
-assert(read(cut .. "/final.txt") == nil)
-code, _, err = run(("%q --quiet --set dir=%s --restart %s/case.ckpt.h5"):format(case, cut, cut))
-assert(code == 0, err)
--- fail_at was set in the run that wrote the checkpoint and is not now: allowed, and said
-assert(err:find("note: restart: the case's parameters differ", 1, true) and err:find("fail_at=0.065", 1, true), err)
-local a, b = read(ref .. "/final.txt"), read(cut .. "/final.txt")
-assert(b:find("restarted true", 1, true), b)
-assert(a:gsub("restarted %a+", "") == b:gsub("restarted %a+", ""), "final state after the restart differs")
-assert(read(ref .. "/probes.csv") == read(cut .. "/probes.csv"), "probe CSV after the restart differs")
+scc.test("a case stopped in its second run and restarted ends as the one that ran through", function()
+  local ref, cut = tmp .. "_ref", tmp .. "_cut"
+  os.execute(("mkdir -p %q %q"):format(ref, cut))
+  local code, _, err = run(("%q --quiet --set dir=%s"):format(case, ref))
+  E.equal(code, 0, err)
+  code, _, err = run(("%q --quiet --set dir=%s --set fail_at=0.065"):format(case, cut))
+  E.that(code == 1 and err:find("stopped at", 1, true), "the cut run should fail in its second run: " .. tostring(err))
+  E.equal(read(cut .. "/final.txt"), nil, "no final state from the cut run")
+  code, _, err = run(("%q --quiet --set dir=%s --restart %s/case.ckpt.h5"):format(case, cut, cut))
+  E.equal(code, 0, err)
+  -- fail_at was set in the run that wrote the checkpoint and is not now: allowed, and said
+  E.that(err:find("note: restart: the case's parameters differ", 1, true) and err:find("fail_at=0.065", 1, true), err)
+  local a, b = read(ref .. "/final.txt"), read(cut .. "/final.txt")
+  E.that(b:find("restarted true", 1, true), b)
+  E.equal(a:gsub("restarted %a+", ""), b:gsub("restarted %a+", ""), "final state after the restart differs")
+  E.equal(read(ref .. "/probes.csv"), read(cut .. "/probes.csv"), "probe CSV after the restart differs")
+  os.execute(("rm -rf %q %q"):format(ref, cut))
+  for _, p in ipairs{ case, tmp, tmp .. ".out", tmp .. ".err" } do os.remove(p) end
+end)
 
--- errors
-local scene = scc.scene{ dim = 2, spacing = 0.01 }
-local tank = scc.geometry.open_box{ min = { 0, 0 }, max = { 0.2, 0.2 } }
-scene:walls(tank, { name = "tank" })
-scene:fill(scc.geometry.box{ min = { 0, 0 }, max = { 0.05, 0.05 } },
-           scene:material{ name = "w", density = 1000, model = "newtonian", viscosity = 1 }, { formwork = tank })
-local function fails(fn, expected)
-  local ok, e = pcall(fn)
-  assert(not ok, expected .. ": expected an error, got none")
-  assert(tostring(e):find(expected, 1, true), ("error %q does not contain %q"):format(tostring(e), expected))
-end
-fails(function() scene:run{ t_end = 0.01, checkpoint = "x.h5" } end, "checkpoint")
-fails(function() scene:run{ t_end = 0.01, checkpoint = { file = "x.h5", every = -1 } } end, "every")
-fails(function() scene:run{ t_end = 0.01, checkpoint = { file = "x.h5", often = 1 } } end, "often")
-fails(function() scene:run{ t_end = 0.01, restart = tmp .. "_none.h5", progress = false } end,
-      "restart: no checkpoint file")
-os.execute(("rm -rf %q %q"):format(ref, cut))
-os.remove(case)
-print("test_restart: ok")
+scc.test("bad checkpoint tables and a missing checkpoint file give clear errors", function()
+  -- errors
+  local scene = scc.scene{ dim = 2, spacing = 0.01 }
+  local tank = scc.geometry.open_box{ min = { 0, 0 }, max = { 0.2, 0.2 } }
+  scene:walls(tank, { name = "tank" })
+  scene:fill(scc.geometry.box{ min = { 0, 0 }, max = { 0.05, 0.05 } },
+             scene:material{ name = "w", density = 1000, model = "newtonian", viscosity = 1 }, { formwork = tank })
+  fails(function() scene:run{ t_end = 0.01, checkpoint = "x.h5" } end, "checkpoint")
+  fails(function() scene:run{ t_end = 0.01, checkpoint = { file = "x.h5", every = -1 } } end, "every")
+  fails(function() scene:run{ t_end = 0.01, checkpoint = { file = "x.h5", often = 1 } } end, "often")
+  fails(function() scene:run{ t_end = 0.01, restart = tmp .. "_none.h5", progress = false } end,
+        "restart: no checkpoint file")
+end)

@@ -7,7 +7,7 @@ local M = {}
 function M.fails(fn, expected)
   local ok, err = pcall(fn)
   if ok then error(expected .. ": expected an error, got none", 2) end
-  err = tostring(err)
+  if type(err) ~= "string" then error(("%s: the error is a %s, not a message"):format(expected, type(err)), 2) end
   if not err:find(expected, 1, true) then error(("error %q does not contain %q"):format(err, expected), 2) end
   return err
 end
