@@ -3,14 +3,9 @@
 local scc = require "scc"
 local seg = require "scc.segregation"
 
-local function near(a, b, tol, what)
-  assert(math.abs(a - b) <= tol, ("%s: %.12g, expected %.12g"):format(what, a, b))
-end
-local function fails(fn, expected)
-  local ok, err = pcall(fn)
-  assert(not ok, expected .. ": expected an error, got none")
-  assert(tostring(err):find(expected, 1, true), ("error %q does not contain %q"):format(tostring(err), expected))
-end
+local E = scc.expect
+local near = E.near
+local fails = require("testutil").fails
 
 -- Lattice l0 = 10 mm: x (i + 1/2) l0, i = 0..9; y j = 0..1; z k = 0..5 (columns 60 mm deep), except
 -- the two columns at i = 9, which stop at k = 4 (50 mm).
@@ -28,47 +23,52 @@ for i = 0, 9 do
   end
 end
 local zones = { { name = "A", min = { 0, 0, 0 }, max = { 0.05, 0.02, 1 } }, { name = "B", min = { 0.05, 0, 0 }, max = { 0.1, 0.02, 1 } } }
-local z = seg.zones(set, zones, { spacing = l0 })
 -- A: 10 columns of 6; lower half (k < 3) 30 particles, 18 of them CA (3 of 5 x-columns): 0.6;
 -- upper none; total 18 / 60 = 0.3; depth 60 mm
-near(z[1].lower, 0.6, 1e-12, "A lower")
-near(z[1].upper, 0.0, 1e-12, "A upper")
-near(z[1].total, 0.3, 1e-12, "A total")
-near(z[1].depth, 0.06, 1e-12, "A depth")
-assert(z[1].name == "A" and z[1].count == 60)
--- B: 8 columns of 6 (split at 30 mm: 3 lower, 3 upper CA) and 2 of 5 (split at 25 mm: k = 0, 1
--- lower, k = 2 exactly at the split counts half to each layer, k = 3, 4 upper CA).
--- upper weight 8*3 + 2*2.5 = 29, CA 8*3 + 2*2 = 28: 28/29; lower 0;
--- total (8*3 + 2*2) / (8*6 + 2*5) = 28/58; depth (8 * 60 + 2 * 50) / 10 = 58 mm
-near(z[2].upper, 28 / 29, 1e-12, "B upper")
-near(z[2].lower, 0.0, 1e-12, "B lower")
-near(z[2].total, 28 / 58, 1e-12, "B total")
-near(z[2].depth, 0.058, 1e-12, "B depth")
--- a box: the lower 30 mm everywhere: 60 particles, the 18 CA of A
-local f, c, n = seg.fraction_in_box(set, { 0, 0, 0 }, { 0.1, 0.02, 0.03 })
-assert(c == 18 and n == 60)
-near(f, 0.3, 1e-12, "box")
-local f0 = seg.fraction_in_box(set, { 2, 2, 2 }, { 3, 3, 3 })
-assert(f0 ~= f0, "an empty box gives NaN")
+scc.test("zones: lower, upper and total CA fractions and depths by hand", function()
+  local z = seg.zones(set, zones, { spacing = l0 })
+  near(z[1].lower, 0.6, 1e-12, "A lower")
+  near(z[1].upper, 0.0, 1e-12, "A upper")
+  near(z[1].total, 0.3, 1e-12, "A total")
+  near(z[1].depth, 0.06, 1e-12, "A depth")
+  E.that(z[1].name == "A" and z[1].count == 60, "z[1].name == \"A\" and z[1].count == 60")
+  -- B: 8 columns of 6 (split at 30 mm: 3 lower, 3 upper CA) and 2 of 5 (split at 25 mm: k = 0, 1
+  -- lower, k = 2 exactly at the split counts half to each layer, k = 3, 4 upper CA).
+  -- upper weight 8*3 + 2*2.5 = 29, CA 8*3 + 2*2 = 28: 28/29; lower 0;
+  -- total (8*3 + 2*2) / (8*6 + 2*5) = 28/58; depth (8 * 60 + 2 * 50) / 10 = 58 mm
+  near(z[2].upper, 28 / 29, 1e-12, "B upper")
+  near(z[2].lower, 0.0, 1e-12, "B lower")
+  near(z[2].total, 28 / 58, 1e-12, "B total")
+  near(z[2].depth, 0.058, 1e-12, "B depth")
+  -- a box: the lower 30 mm everywhere: 60 particles, the 18 CA of A
+  local f, c, n = seg.fraction_in_box(set, { 0, 0, 0 }, { 0.1, 0.02, 0.03 })
+  E.that(c == 18 and n == 60, "c == 18 and n == 60")
+  near(f, 0.3, 1e-12, "box")
+  local f0 = seg.fraction_in_box(set, { 2, 2, 2 }, { 3, 3, 3 })
+  E.that(f0 ~= f0, "an empty box gives NaN")
+end)
 
--- Eq. 20 against Table 8's measured totals A-D (33.9, 35.5, 34.1, 32.3 %) for simulated 33, 36, 34, 31:
--- differences -0.9, 0.5, -0.1, -1.3; squares 0.81 + 0.25 + 0.01 + 1.69 = 2.76; sqrt(2.76 / 4) = 0.830662
-near(seg.deviation({ 33, 36, 34, 31 }, { 33.9, 35.5, 34.1, 32.3 }), 0.830662, 1e-6, "Eq. 20")
-fails(function() seg.deviation({ 1, 2 }, { 1 }) end, "segregation.deviation: expected two arrays of the same length >= 1, got 2 numbers and 1 numbers")
-fails(function() seg.deviation({ 1, 0 / 0 }, { 1, 2 }) end, "simulated[2]: expected a number, got")
-fails(function() seg.zones(set, zones) end, "segregation.zones: spacing: expected > 0 (m), got nil")
-fails(function() seg.fraction_in_box({ dim = 3, position = { 1, 2 }, ca = { true } }, { 0, 0, 0 }, { 1, 1, 1 }) end,
-      "particle set: 2 position numbers for 1 particles in 3D")
+scc.test("Eq. 20 and the errors", function()
+  -- Eq. 20 against Table 8's measured totals A-D (33.9, 35.5, 34.1, 32.3 %) for simulated 33, 36, 34, 31:
+  -- differences -0.9, 0.5, -0.1, -1.3; squares 0.81 + 0.25 + 0.01 + 1.69 = 2.76; sqrt(2.76 / 4) = 0.830662
+  near(seg.deviation({ 33, 36, 34, 31 }, { 33.9, 35.5, 34.1, 32.3 }), 0.830662, 1e-6, "Eq. 20")
+  fails(function() seg.deviation({ 1, 2 }, { 1 }) end, "segregation.deviation: expected two arrays of the same length >= 1, got 2 numbers and 1 numbers")
+  fails(function() seg.deviation({ 1, 0 / 0 }, { 1, 2 }) end, "simulated[2]: expected a number, got")
+  fails(function() seg.zones(set, zones) end, "segregation.zones: spacing: expected > 0 (m), got nil")
+  fails(function() seg.fraction_in_box({ dim = 3, position = { 1, 2 }, ca = { true } }, { 0, 0, 0 }, { 1, 1, 1 }) end,
+        "particle set: 2 position numbers for 1 particles in 3D")
+end)
 
--- from a scene: the particles of rigid bodies are CA
-local scene = scc.scene{ dim = 2, spacing = l0 }
-scene:material{ name = "mortar", density = 2150, model = "newtonian", viscosity = 50 }
-scene:material{ name = "ca", density = 2720, model = "newtonian", viscosity = 50 }
-scene:add_body("ca", { { 0.005, 0.005 }, { 0.015, 0.005 } })
-scene:add_particles("mortar", { 0.005, 0.015, 0.015, 0.015 })
-local s2 = seg.particles(scene, 2)
-local zz = seg.zones(s2, { { name = "all", min = { 0, 0 }, max = { 0.02, 0.02 } } }, { spacing = l0 })
-near(zz[1].total, 0.5, 1e-12, "scene total")
-near(zz[1].lower, 1.0, 1e-12, "scene lower")
-near(zz[1].upper, 0.0, 1e-12, "scene upper")
-print("ok")
+scc.test("from a scene: the particles of rigid bodies are CA", function()
+  -- from a scene: the particles of rigid bodies are CA
+  local scene = scc.scene{ dim = 2, spacing = l0 }
+  scene:material{ name = "mortar", density = 2150, model = "newtonian", viscosity = 50 }
+  scene:material{ name = "ca", density = 2720, model = "newtonian", viscosity = 50 }
+  scene:add_body("ca", { { 0.005, 0.005 }, { 0.015, 0.005 } })
+  scene:add_particles("mortar", { 0.005, 0.015, 0.015, 0.015 })
+  local s2 = seg.particles(scene, 2)
+  local zz = seg.zones(s2, { { name = "all", min = { 0, 0 }, max = { 0.02, 0.02 } } }, { spacing = l0 })
+  near(zz[1].total, 0.5, 1e-12, "scene total")
+  near(zz[1].lower, 1.0, 1e-12, "scene lower")
+  near(zz[1].upper, 0.0, 1e-12, "scene upper")
+end)

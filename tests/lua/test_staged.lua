@@ -4,11 +4,8 @@
 local scc = require "scc"
 local g = scc.geometry
 
-local function fails(fn, expected)
-  local ok, err = pcall(fn)
-  assert(not ok, expected .. ": expected an error, got none")
-  assert(tostring(err):find(expected, 1, true), ("error %q does not contain %q"):format(tostring(err), expected))
-end
+local E = scc.expect
+local fails = require("testutil").fails
 
 local dir = os.tmpname() .. "_staged"
 os.execute(("mkdir -p %q"):format(dir))
@@ -25,29 +22,35 @@ local function case(stop_at, restart)
   -- the second layer, 0.1 m above the settled first one
   local pts = {}
   for i = 0, 9 do for j = 0, 2 do pts[#pts + 1] = 0.055 + i * 0.01; pts[#pts + 1] = 0.155 + j * 0.01 end end
-  assert(scene:add_particles("paste", pts) == 30)
+  E.equal(scene:add_particles("paste", pts), 30, "scene:add_particles(\"paste\", pts)")
   local ok, err = pcall(scene.run, scene, { t_end = 0.08, progress = false, checkpoint = ck,
     on_step = function(info) if stop_at and info.time > stop_at then error("stopped") end end })
   return scene, n1, ok, err
 end
 
--- the sequence run through
-local ref, n1 = case()
-local c = ref:count()
-assert(c.fluid == n1 + 30, ("fluid after the second layer: %d, expected %d"):format(c.fluid, n1 + 30))
-local ids, seen = ref:field("id", "fluid"), {}
-for _, id in ipairs(ids) do assert(not seen[id], "duplicate id " .. id); seen[id] = true end
-fails(function() ref:add_particles("paste", { 0.105, 0.005 }) end, "overlaps")
-fails(function() ref:add_particles("paste", { 0.5, 0.1 }) end, "outside the formwork")
+local ref, c  -- the sequence run through, and its counts (the restart test compares with them)
 
--- stopped in the second run, continued from its checkpoint
-local _, _, ok, err = case(0.055)
-assert(not ok and tostring(err):find("stopped", 1, true), tostring(err))
-local again = case(nil, dir .. "/staged.ckpt.h5")
-assert(again:count().fluid == c.fluid, "particles after the restart: " .. again:count().fluid)
-local a, b = ref:field("position", "fluid", { flat = true }), again:field("position", "fluid", { flat = true })
-assert(#a == #b)
-for k = 1, #a do assert(a[k] == b[k], ("position %d differs after the restart: %.17g vs %.17g"):format(k, a[k], b[k])) end
-assert(again:time() == ref:time())
-os.execute(("rm -rf %q"):format(dir))
-print("test_staged: ok")
+scc.test("a second layer poured between runs: counts, unique ids, its checks", function()
+  -- the sequence run through
+  local n1
+  ref, n1 = case()
+  c = ref:count()
+  E.equal(c.fluid, n1 + 30, ("fluid after the second layer: %d, expected %d"):format(c.fluid, n1 + 30))
+  local ids, seen = ref:field("id", "fluid"), {}
+  for _, id in ipairs(ids) do E.that(not seen[id], "duplicate id " .. id); seen[id] = true end
+  fails(function() ref:add_particles("paste", { 0.105, 0.005 }) end, "overlaps")
+  fails(function() ref:add_particles("paste", { 0.5, 0.1 }) end, "outside the formwork")
+end)
+
+scc.test("stopped in the second run, continued from its checkpoint: as if never stopped", function()
+  -- stopped in the second run, continued from its checkpoint
+  local _, _, ok, err = case(0.055)
+  E.that(not ok and tostring(err):find("stopped", 1, true), tostring(err))
+  local again = case(nil, dir .. "/staged.ckpt.h5")
+  E.equal(again:count().fluid, c.fluid, "particles after the restart: " .. again:count().fluid)
+  local a, b = ref:field("position", "fluid", { flat = true }), again:field("position", "fluid", { flat = true })
+  E.equal(#a, #b, "#a")
+  for k = 1, #a do E.equal(a[k], b[k], ("position %d differs after the restart: %.17g vs %.17g"):format(k, a[k], b[k])) end
+  E.equal(again:time(), ref:time(), "again:time()")
+  os.execute(("rm -rf %q"):format(dir))
+end)
