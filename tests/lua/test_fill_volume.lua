@@ -95,4 +95,22 @@ scc.test("scene:lattice_points returns the volumes as a second value", function(
   E.near(v.requested, math.pi * 0.05 ^ 2 * 0.1, 0.005 * math.pi * 0.05 ^ 2 * 0.1, "requested (m^3)")
   E.near(v.filled, v.requested, 2 * math.pi * 0.05 * 0.1 * 0.01, "filled within one layer of the side")
 end)
+
+scc.test("scripts/tools/fill_volumes.lua (docs/geometry.md's table) runs; its cone rows within 3 %", function()
+  local srcdir = assert(os.getenv("SCC_SOURCE_DIR"), "SCC_SOURCE_DIR must name the source directory")
+  local code, out, err = util.run(("%q %q --quiet"):format(util.sccflow(), srcdir .. "/scripts/tools/fill_volumes.lua"), tmp)
+  for _, p in ipairs{ tmp .. ".out", tmp .. ".err" } do os.remove(p) end
+  E.equal(code, 0, "exit code (stderr: " .. tostring(err) .. ")")
+  local cones, rooms = 0, 0
+  for l0, n, filled, requested in out:gmatch("slump cone%s+(%d+)%s+(%d+)%s+([%d.]+)%s+([%d.]+)") do
+    cones = cones + 1
+    E.near(tonumber(filled), cone_volume * 1e3, 0.03 * cone_volume * 1e3, "cone at " .. l0 .. " mm: filled (L)")
+    E.near(tonumber(filled), tonumber(n) * (tonumber(l0) * 1e-3) ^ 3 * 1e3, 0.0005 + 1e-9, "cone at " .. l0 .. " mm: count * l0^3")
+    E.near(tonumber(requested), cone_volume * 1e3, 0.005 * cone_volume * 1e3, "cone at " .. l0 .. " mm: requested (L)")
+  end
+  for _ in out:gmatch("L%-box room ") do rooms = rooms + 1 end
+  E.equal(cones, 4, "cone rows")
+  E.equal(rooms, 4, "L-box rows")
+end)
+
 os.remove(tmp)  -- (os.tmpname made it; the runs use names beside it)
