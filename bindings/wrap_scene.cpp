@@ -148,9 +148,10 @@ std::string fill_line(const char* fname, std::size_t n, const geometry::Lattice&
   const bool plane = lat.dim == 2;
   const double unit = plane ? 1e4 : 1e3;  // m^2 -> cm^2, m^3 -> L
   const char* name = plane ? "cm^2" : "L";
+  const int digits = plane ? 1 : 3;
   char buf[256];
-  std::snprintf(buf, sizeof buf, plane ? "%s: %zu particles of %.4g mm: %.1f %s filled, %.1f %s requested (%+.1f %%)\n" : "%s: %zu particles of %.4g mm: %.3f %s filled, %.3f %s requested (%+.1f %%)\n", fname,
-                n, lat.spacing * 1e3, filled * unit, name, requested * unit, name,
+  std::snprintf(buf, sizeof buf, "%s: %zu particles of %.4g mm: %.*f %s filled, %.*f %s requested (%+.1f %%)\n", fname,
+                n, lat.spacing * 1e3, digits, filled * unit, name, digits, requested * unit, name,
                 requested > 0 ? 100 * (filled / requested - 1) : 0.0);
   return buf;
 }
