@@ -51,7 +51,7 @@ scc.test("aggregate metrics from Lua", function()
   near(m.surface, 10e-4, 1e-15, "bar surface")
   near(m.short_axis, 0.01, 1e-12, "bar short axis")
   near(m.shape_index, 1.2, 1e-9, "bar SI")
-  E.equal(m.particles, 2, "m.particles")
+  E.equal(m.particles, 2)
   fails(function() scc.geometry.aggregate_metrics({ { 0, 0, 0 }, { 0, 0, 0 } }, 0.01) end, "EP offset (0, 0, 0) given twice")
   fails(function() scc.geometry.aggregate_metrics({ { 0, 0.5, 0 } }, 0.01) end,
         "scc.geometry.aggregate_metrics: offsets[1]: expected integer lattice steps (offsets in units of l0), got 0.5")
@@ -79,8 +79,8 @@ scc.test("the shape library, user shapes and their errors", function()
   end
   -- IR is the same cluster every time (its own seed)
   local a1, a2 = shapes:offsets("IR", 0.03, 0.01), shapes:offsets("IR", 0.03, 0.01)
-  E.that(#a1 == #a2 and #a1 == 11, "#a1 == #a2 and #a1 == 11")
-  for e = 1, #a1 do E.that(a1[e][1] == a2[e][1] and a1[e][2] == a2[e][2] and a1[e][3] == a2[e][3], "a1[e][1] == a2[e][1] and a1[e][2] == a2[e][2] and a1[e][3] == a2[e][3]") end
+  E.that(#a1 == #a2 and #a1 == 11)
+  for e = 1, #a1 do E.that(a1[e][1] == a2[e][1] and a1[e][2] == a2[e][2] and a1[e][3] == a2[e][3]) end
 
   -- user shapes, in a copy of the library
   local lib = shapes.new()
@@ -89,12 +89,12 @@ scc.test("the shape library, user shapes and their errors", function()
     for k = 0, 3 * n - 1 do out[#out + 1] = { 0, 0, k } end
     return out
   end }
-  E.equal(#lib:offsets("ROD", 0.02, 0.01), 6, "#lib:offsets(\"ROD\", 0.02, 0.01)")
+  E.equal(#lib:offsets("ROD", 0.02, 0.01), 6)
   E.that(#lib:names() == 7 and #shapes:names() == 6, "define_shape on a copy leaves the default library alone")
   lib:define_shape{ name = "FIX", offsets = { [1] = { { 5, 5, 5 } }, [2] = { { 0, 0, 0 }, { 0, 1, 0 } } } }
   local fx = lib:offsets("FIX", 0.01, 0.01)
   E.that(#fx == 1 and fx[1][1] == 0, "fixed offsets shifted to start at 0")
-  E.equal(lib:offsets("FIX", 0.03, 0.01), nil, "lib:offsets(\"FIX\", 0.03, 0.01)")
+  E.equal(lib:offsets("FIX", 0.03, 0.01), nil)
   fails(function() lib:define_shape{ name = "BAD", offsets = { [1] = { { 0, 0, 0 }, { 2, 0, 0 } } } } end,
         "not one face-connected piece (1 of 2 reached from the first)")
   fails(function() lib:define_shape{ name = "X Y", offsets = {} } end, "name: expected a name of letters, digits and _")
@@ -112,11 +112,11 @@ end)
 
 scc.test("DPMP envelopes", function()
   -- EP count = round(pi D^3 / (6 l0^3)): D = 20 mm, l0 = 10 mm: 4.19 -> 4; D = 10 mm: 0.52 -> 1
-  E.that(dpmp.ep_count(0.02, 0.01) == 4 and dpmp.ep_count(0.01, 0.01) == 1 and dpmp.ep_count(0.03, 0.01) == 14, "dpmp.ep_count(0.02, 0.01) == 4 and dpmp.ep_count(0.01, 0.01) == 1 and dpmp.ep_count(0.03, 0.01) == 14")
+  E.that(dpmp.ep_count(0.02, 0.01) == 4 and dpmp.ep_count(0.01, 0.01) == 1 and dpmp.ep_count(0.03, 0.01) == 14)
   local r = rng.new(5)
   for _ = 1, 50 do
     local cells = dpmp.offsets(0.03, 0.01, r)
-    E.equal(#cells, 14, "#cells")
+    E.equal(#cells, 14)
     shapes.checked(cells, "dpmp cluster")  -- integers, no EP twice, one piece (raises otherwise)
     -- inside the envelope: every EP within D/2 + one cell diagonal of the cluster's mean
     local c = { 0, 0, 0 }
@@ -149,12 +149,12 @@ scc.test("the gradation fit on cases with one exact answer", function()
   -- FM = 0.5 * 6 + 0.5 * 7 = 6.5.
   local toy = { shape_index = 1.0, fineness_modulus = 6.5, volume_fraction = 0.3, fractions = { 0.5, 0.5, 0 }, shapes = { "CO" } }
   local fit = gradation.fit{ aggregate = toy, l0 = 0.01, ep_total = 800, max_size = 0.02 }
-  E.equal(#fit.candidates, 2, "#fit.candidates")
+  E.equal(#fit.candidates, 2)
   E.that(fit.candidates[1].eps == 1 and fit.candidates[1].count == 400, "single EPs: " .. fit.candidates[1].count)
   E.that(fit.candidates[2].eps == 8 and fit.candidates[2].count == 50, "blocks: " .. fit.candidates[2].count)
   near(fit.achieved.fineness_modulus, 6.5, 1e-12, "FM")
   near(fit.achieved.shape_index, 1.0, 1e-12, "SI")
-  E.that(fit.achieved.eps == 800 and fit.achieved.ca == 450, "fit.achieved.eps == 800 and fit.achieved.ca == 450")
+  E.that(fit.achieved.eps == 800 and fit.achieved.ca == 450)
   -- SI of a set is the surface-weighted mean of the particles' SI: TR(2) (V 3, S 14, SI 9/14) and
   -- one EP (V 1, S 6, SI 1), one of each: (14 * 9/14 + 6 * 1) / 20 = 15/20 = 0.75
   local toy2 = { shape_index = 0.75, fineness_modulus = 6.75, volume_fraction = 0.3, fractions = { 0.25, 0.75, 0 }, shapes = { "CO", "TR" } }

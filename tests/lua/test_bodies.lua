@@ -17,7 +17,7 @@ scc.test("lattice_points, add_body and the body field", function()
   local pts = scene:lattice_points(g.box{ min = { 0, 0 }, max = { 0.2, 0.2 } }, { formwork = tank })
   E.equal(#pts, 2 * 20 * 20, "lattice_points: 400 points of 2 numbers, got " .. #pts)
   -- the points are those fill would take: none added yet
-  E.equal(#scene:field("position", "fluid"), 0, "#scene:field(\"position\", \"fluid\")")
+  E.equal(#scene:field("position", "fluid"), 0)
 
   -- a 2 x 2 aggregate in the middle, the rest mortar
   local agg, rest = {}, {}
@@ -26,17 +26,17 @@ scc.test("lattice_points, add_body and the body field", function()
     if x > 0.09 and x < 0.11 and y > 0.09 and y < 0.11 then agg[#agg + 1] = { x, y }
     else rest[#rest + 1] = x; rest[#rest + 1] = y end
   end
-  E.equal(#agg, 4, "#agg")
-  E.equal(scene:add_particles("mortar", rest), 396, "scene:add_particles(\"mortar\", rest)")
-  E.equal(scene:add_body("ca", agg), 1, "scene:add_body(\"ca\", agg)")
-  E.equal(scene:bodies(), 1, "scene:bodies()")
+  E.equal(#agg, 4)
+  E.equal(scene:add_particles("mortar", rest), 396)
+  E.equal(scene:add_body("ca", agg), 1)
+  E.equal(scene:bodies(), 1)
   local b0 = scene:body(1)
   E.that(math.abs(b0.centre[1] - 0.1) < 1e-12 and math.abs(b0.centre[2] - 0.1) < 1e-12, "centre of the 2 x 2 body")
 
   local bodyf = scene:field("body", "fluid")
   local members = 0
-  for _, v in ipairs(bodyf) do if v == 1 then members = members + 1 else E.equal(v, 0, "v") end end
-  E.equal(members, 4, "members")
+  for _, v in ipairs(bodyf) do if v == 1 then members = members + 1 else E.equal(v, 0) end end
+  E.equal(members, 4)
 end)
 
 scc.test("the heavier aggregate sinks and keeps its shape", function()

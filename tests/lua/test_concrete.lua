@@ -47,13 +47,13 @@ local function check(scene, info, label)
     end
   end
   E.equal(ca, info.ca_eps, label .. ": CA particles in the scene " .. ca .. " vs placed " .. info.ca_eps)
-  E.equal(scene:bodies(), #info.bodies, "scene:bodies()")
+  E.equal(scene:bodies(), #info.bodies)
   for _, b in ipairs(info.bodies) do
     E.equal(members[b.body], b.eps, label .. ": body " .. b.body .. " has " .. tostring(members[b.body]) .. " EPs, expected " .. b.eps)
   end
   -- the fraction measured on the scene
   local f = ca / #body
-  E.that(math.abs(f - info.fraction) < 1e-12, "math.abs(f - info.fraction) < 1e-12")
+  E.that(math.abs(f - info.fraction) < 1e-12)
   return pos, body
 end
 
@@ -84,7 +84,8 @@ scc.test("SI/DPMP: fraction reached, each body a turned copy of its cluster", fu
     cand_d2[c.shape .. "@" .. c.size] = table.concat(d, ",")
   end
   for _, b in ipairs(i1.bodies) do
-    E.equal(pair_d2(p1, b1, b.body), cand_d2[b.shape .. "@" .. b.size], "body " .. b.body .. " is not a copy of " .. b.shape .. ": " .. pair_d2(p1, b1, b.body) .. " vs " .. tostring(cand_d2[b.shape .. "@" .. b.size]))
+    E.equal(pair_d2(p1, b1, b.body), cand_d2[b.shape .. "@" .. b.size],
+            "body " .. b.body .. " against its cluster " .. b.shape .. ": sorted squared pair distances (l0^2)")
   end
 end)
 
@@ -113,7 +114,7 @@ scc.test("DPMP: random clusters in spherical envelopes", function()
   -- DPMP: random clusters in spherical envelopes
   local s3, i3 = build(3, dpmp_fit)
   check(s3, i3, "dpmp")
-  for _, b in ipairs(i3.bodies) do E.that(b.shape == "DPMP" and (b.eps == 1 or b.eps == 2 or b.eps == 4), "b.shape == \"DPMP\" and (b.eps == 1 or b.eps == 2 or b.eps == 4)") end
+  for _, b in ipairs(i3.bodies) do E.that(b.shape == "DPMP" and (b.eps == 1 or b.eps == 2 or b.eps == 4)) end
 end)
 
 scc.test("any solid the lattice accepts: a cylinder", function()
@@ -128,7 +129,7 @@ scc.test("any solid the lattice accepts: a cylinder", function()
     local info = concrete.place(scene, cyl, { dim = 3, spacing = l0, formwork = tank, mortar = "mortar", aggregate = "ca",
                                               fraction = 0.342, gradation = si_fit, seed = 5 })
     E.that(info.points > 900 and info.points < 1300, "cylinder points " .. info.points)  -- pi 0.06^2 0.1 / l0^3 = 1131
-    E.that(math.abs(info.ca_eps - info.target) <= 26 and info.ca_eps + info.mortar == info.points, "math.abs(info.ca_eps - info.target) <= 26 and info.ca_eps + info.mortar == info.points")
+    E.that(math.abs(info.ca_eps - info.target) <= 26 and info.ca_eps + info.mortar == info.points)
   end
 end)
 

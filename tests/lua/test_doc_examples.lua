@@ -16,7 +16,7 @@ local function read(path) return util.read(path) or "" end
 local function run(md)
   local ok, how, code = os.execute(("%q %q --quiet --max-steps 2 --out %q --set files=%q >%q 2>%q")
     :format(bindir .. "/sccflow", tool, tmp .. "_out", md, tmp .. ".out", tmp .. ".err"))
-  assert(how == "exit", "sccflow did not exit normally")
+  E.equal(how, "exit", "sccflow did not exit normally")
   local out, err = read(tmp .. ".out"), read(tmp .. ".err")
   os.remove(tmp .. ".out")
   os.remove(tmp .. ".err")

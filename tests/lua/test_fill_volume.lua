@@ -65,7 +65,7 @@ for _, l0 in ipairs{ 0.02, 0.014, 0.01 } do
   scc.test(("the slump cone at %g mm holds 5.5 L within 3 %%, and says so"):format(l0 * 1e3), function()
     local out = run(l0)
     local n, filled, requested, percent, unit = parse(line_of(out, "scene:fill: "))
-    E.equal(unit, "L", "unit")
+    E.equal(unit, "L")
     E.near(filled, n * l0 ^ 3 * 1e3, 0.0005 + 1e-9, "filled volume (L) = particles * l0^3")
     E.near(filled, cone_volume * 1e3, 0.03 * cone_volume * 1e3, "filled volume (L)")
     E.near(requested, cone_volume * 1e3, 0.005 * cone_volume * 1e3, "requested volume (L)")

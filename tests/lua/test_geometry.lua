@@ -15,51 +15,51 @@ end
 local b = g.box{min = {0, 0, 0}, max = {0.1, 0.1, 0.1}}  -- (the errors of Solid:write use it too)
 
 scc.test("solids, formwork, lbox, rebar rows, bars and a mesh round trip", function()
-  E.that(b:contains(0.05, 0.05, 0.05), "b:contains(0.05, 0.05, 0.05)")
-  E.that(not b:contains(0.2, 0.05, 0.05), "not b:contains(0.2, 0.05, 0.05)")
-  E.that(b:contains{0.05, 0.05, 0.05}, "b:contains{0.05, 0.05, 0.05}")
-  E.that(math.abs(b:distance(0.2, 0.05, 0.05) - 0.1) < 1e-12, "math.abs(b:distance(0.2, 0.05, 0.05) - 0.1) < 1e-12")
-  E.that(math.abs(b:volume() - 1e-3) < 1e-15, "math.abs(b:volume() - 1e-3) < 1e-15")
+  E.that(b:contains(0.05, 0.05, 0.05))
+  E.that(not b:contains(0.2, 0.05, 0.05))
+  E.that(b:contains{0.05, 0.05, 0.05})
+  E.that(math.abs(b:distance(0.2, 0.05, 0.05) - 0.1) < 1e-12)
+  E.that(math.abs(b:volume() - 1e-3) < 1e-15)
   local bb = b:bounds()
-  E.that(bb.max[3] == 0.1 and bb.min[1] == 0, "bb.max[3] == 0.1 and bb.min[1] == 0")
+  E.that(bb.max[3] == 0.1 and bb.min[1] == 0)
   print(tostring(b))
   local x, y, z = b:closest_point(0.05, 0.05, 0.3)
-  E.that(x == 0.05 and z == 0.1, "x == 0.05 and z == 0.1")
+  E.that(x == 0.05 and z == 0.1)
   local b2 = g.box{min = {0, 0}, max = {0.1, 0.1}}
-  E.that(b2:contains(0.05, 0.05), "b2:contains(0.05, 0.05)")
+  E.that(b2:contains(0.05, 0.05))
   E.that(math.abs(b2:volume() - 0.01) < 1e-15, b2:volume())
   local ob = g.open_box{min = {0, 0, 0}, max = {1, 1, 1}}
   print(tostring(ob), #ob:openings())
-  E.that(#ob:cavity() == 1 and #ob:openings() == 1, "#ob:cavity() == 1 and #ob:openings() == 1")
+  E.that(#ob:cavity() == 1 and #ob:openings() == 1)
   local c = g.cylinder{a = {0, 0, 0}, b = {0, 0, 1}, radius = 0.1}
-  E.that(math.abs(c:volume() - math.pi * 0.01) < 1e-12, "math.abs(c:volume() - math.pi * 0.01) < 1e-12")
+  E.that(math.abs(c:volume() - math.pi * 0.01) < 1e-12)
   local disc = g.cylinder{center = {0.5, 0.5}, radius = 0.1}
-  E.that(disc:contains(0.55, 0.5), "disc:contains(0.55, 0.5)")
+  E.that(disc:contains(0.55, 0.5))
   local f = g.frustum{a = {0, 0, 0}, b = {0, 0, 0.3}, radius_a = 0.1, radius_b = 0.05}
   print(tostring(f))
   local fw = g.formwork{cavity = {b}, obstacles = c}
   print(tostring(fw))
   local lb = g.lbox{spacing = 0.01}
   print(tostring(lb.formwork), tostring(lb.gate), lb.gate_slot.min[1], lb.gate_slot.max[3], lb.h_room, lb.horizontal_top)
-  E.that(math.abs(lb.vertical_room:volume() - 0.024) < 1e-12, "math.abs(lb.vertical_room:volume() - 0.024) < 1e-12")
+  E.that(math.abs(lb.vertical_room:volume() - 0.024) < 1e-12)
   local lb2 = g.lbox{dim = 2}
-  E.equal(lb2.dim, 2, "lb2.dim")
+  E.equal(lb2.dim, 2)
   local lbd = g.lbox()
-  E.equal(lbd.spacing, 0.01, "lbd.spacing")
+  E.equal(lbd.spacing, 0.01)
   local rows = g.rebar_rows{}
   E.equal(#rows, 9, #rows)
   print(tostring(rows), rows:get(2).a[2], rows:get(2).radius)
   local r2 = g.rebar_rows{axis = "z", along = "y", rows = {0.5}, count = 2}
-  E.equal(#r2, 2, "#r2")
+  E.equal(#r2, 2)
   local bar = g.bar{a = {0, 0, 0}, b = {0, 0, 1}, radius = 0.005}
-  E.equal(#bar, 1, "#bar")
+  E.equal(#bar, 1)
   -- write + mesh round trip
   local path = os.tmpname() .. ".off"
   b:write(path)
   local m = g.mesh{file = path}
-  E.that(m:contains(0.05, 0.05, 0.05) and not m:contains(0.15, 0.05, 0.05), "m:contains(0.05, 0.05, 0.05) and not m:contains(0.15, 0.05, 0.05)")
+  E.that(m:contains(0.05, 0.05, 0.05) and not m:contains(0.15, 0.05, 0.05))
   local mt = g.mesh{file = path, translate = {1, 0, 0}}
-  E.that(mt:contains(1.05, 0.05, 0.05), "mt:contains(1.05, 0.05, 0.05)")
+  E.that(mt:contains(1.05, 0.05, 0.05))
   print(tostring(m))
   os.remove(path)
 end)
@@ -116,12 +116,12 @@ scc.test("a typo in a script shows the script position", function()
   -- a typo in a script shows the script position
   local msg = err(g.box, {min = {0}, max = {1}})
   print("with position: " .. msg)
-  E.that(msg:find("test_geometry.lua") or msg:find("scc.geometry.box"), "msg:find(\"test_geometry.lua\") or msg:find(\"scc.geometry.box\")")
+  E.that(msg:find("test_geometry.lua") or msg:find("scc.geometry.box"))
   collectgarbage()
   local ok, msg = pcall(function() return g.box{min = {0}, max = {1}} end)
   print(msg)
-  E.that(msg:find("^[^:]*test_geometry[%w_]*.lua:%d+: scc.geometry.box"), "msg:find(\"^[^:]*test_geometry[%w_]*.lua:%d+: scc.geometry.box\")")
+  E.that(msg:find("^[^:]*test_geometry[%w_]*.lua:%d+: scc.geometry.box"))
   local ok2, msg2 = pcall(function() return g.mesh{file = "/nonexistent.off"} end)
   print(msg2)
-  E.that(msg2:find("^[^:]*test_geometry[%w_]*.lua:%d+: scc.geometry.mesh"), "msg2:find(\"^[^:]*test_geometry[%w_]*.lua:%d+: scc.geometry.mesh\")")
+  E.that(msg2:find("^[^:]*test_geometry[%w_]*.lua:%d+: scc.geometry.mesh"))
 end)

@@ -13,15 +13,15 @@ scc.test("the parameter registry: every key once, with default and allowed value
     E.that(not by_key[p.key], "duplicate key " .. p.key)
     by_key[p.key] = p
   end
-  E.that(P.scene[1].key == "dim" and P.scene[1].default == 3 and P.scene[1].allowed == "in [2, 3]", "P.scene[1].key == \"dim\" and P.scene[1].default == 3 and P.scene[1].allowed == \"in [2, 3]\"")
-  E.that(by_key.courant.allowed == "in (0, 1]" and by_key.courant.type == "number", "by_key.courant.allowed == \"in (0, 1]\" and by_key.courant.type == \"number\"")
-  E.equal(by_key.solver_tolerance.aliases[1], "tolerance", "by_key.solver_tolerance.aliases[1]")
-  E.that(by_key.pressure_solver.type == "choice" and by_key.pressure_solver.default == "cg", "by_key.pressure_solver.type == \"choice\" and by_key.pressure_solver.default == \"cg\"")
-  E.that(by_key.gravity.type == "vector" and by_key.gravity.default[3] == -9.81, "by_key.gravity.type == \"vector\" and by_key.gravity.default[3] == -9.81")
-  E.that(by_key.origin.binding and by_key.periodic.binding, "by_key.origin.binding and by_key.periodic.binding")
+  E.that(P.scene[1].key == "dim" and P.scene[1].default == 3 and P.scene[1].allowed == "in [2, 3]")
+  E.that(by_key.courant.allowed == "in (0, 1]" and by_key.courant.type == "number")
+  E.equal(by_key.solver_tolerance.aliases[1], "tolerance")
+  E.that(by_key.pressure_solver.type == "choice" and by_key.pressure_solver.default == "cg")
+  E.that(by_key.gravity.type == "vector" and by_key.gravity.default[3] == -9.81)
+  E.that(by_key.origin.binding and by_key.periodic.binding)
   local run_keys = {}
   for _, p in ipairs(P.run) do run_keys[p.key] = p end
-  E.that(run_keys.t_end.default == 1 and run_keys.output_every.aliases[1] == "every" and run_keys.on_step.binding, "run_keys.t_end.default == 1 and run_keys.output_every.aliases[1] == \"every\" and run_keys.on_step.binding")
+  E.that(run_keys.t_end.default == 1 and run_keys.output_every.aliases[1] == "every" and run_keys.on_step.binding)
 end)
 
 local s = scc.scene{ dim = 2, spacing = 0.01, tolerance = 1e-6, max_iterations = 50 }
@@ -40,20 +40,20 @@ end)
 scc.test("material handles: read-only userdata, plain tables refused", function()
   -- material handle
   w = s:material{ name = "w", density = 1000 }
-  E.that(type(w) == "userdata" and w.name == "w" and w.id == 0 and w.density == 1000 and w.model == "newtonian", "type(w) == \"userdata\" and w.name == \"w\" and w.id == 0 and w.density == 1000 and w.model == \"newtonian\"")
-  E.that(w.colour == nil and tostring(w) == "scc.material(w, newtonian)", "w.colour == nil and tostring(w) == \"scc.material(w, newtonian)\"")
+  E.that(type(w) == "userdata" and w.name == "w" and w.id == 0 and w.density == 1000 and w.model == "newtonian")
+  E.that(w.colour == nil and tostring(w) == "scc.material(w, newtonian)")
   fails(function() w.name = "x" end, "scc.material: a material handle is read-only")
   fails(function() s:add_particles({ name = "w" }, { 0, 0 }) end,
         "scene:add_particles: material: expected a material (from scene:material) or its name, got table")
-  E.equal(s:add_particles(w, { 0.005, 0.005, 0.015, 0.005 }), 2, "s:add_particles(w, { 0.005, 0.005, 0.015, 0.005 })")
-  E.equal(s:add_particles("w", { { 0.005, 0.015 } }), 1, "s:add_particles(\"w\", { { 0.005, 0.015 } })")
+  E.equal(s:add_particles(w, { 0.005, 0.005, 0.015, 0.005 }), 2)
+  E.equal(s:add_particles("w", { { 0.005, 0.015 } }), 1)
 end)
 
 scc.test("wall handles: read-only userdata, plain tables refused", function()
   -- wall handle
   local tank = s:walls(scc.geometry.open_box{ min = { -0.05, -0.05 }, max = { 0.1, 0.1 } }, { name = "tank" })
-  E.that(type(tank) == "userdata" and tank.name == "tank" and tank.id == 0 and tank.particles > 0, "type(tank) == \"userdata\" and tank.name == \"tank\" and tank.id == 0 and tank.particles > 0")
-  E.that(tostring(tank):find("scc.wall(tank, ", 1, true), "tostring(tank):find(\"scc.wall(tank, \", 1, true)")
+  E.that(type(tank) == "userdata" and tank.name == "tank" and tank.id == 0 and tank.particles > 0)
+  E.that(tostring(tank):find("scc.wall(tank, ", 1, true))
   fails(function() tank.id = 3 end, "scc.wall: a wall handle is read-only")
   fails(function() s:moving_wall({ name = "tank" }, function() return 0, 0 end) end,
         "scene:moving_wall: wall: expected a wall (from scene:walls / solid_wall / rebars) or its name, got table")
@@ -64,12 +64,12 @@ end)
 scc.test("scene:field: tables per particle or one flat array", function()
   -- scene:field: tables per particle, or one flat array of dim numbers per particle
   local pos, flat = s:field("position", "fluid"), s:field("position", "fluid", { flat = true })
-  E.that(#pos == 3 and #flat == 6, "#pos == 3 and #flat == 6")
-  for i = 1, 3 do E.that(flat[2 * i - 1] == pos[i][1] and flat[2 * i] == pos[i][2], "flat[2 * i - 1] == pos[i][1] and flat[2 * i] == pos[i][2]") end
+  E.that(#pos == 3 and #flat == 6)
+  for i = 1, 3 do E.that(flat[2 * i - 1] == pos[i][1] and flat[2 * i] == pos[i][2]) end
   local flat2 = s:field("position", { fluid = true, flat = true })
-  for i = 1, 6 do E.equal(flat2[i], flat[i], "flat2[i]") end
-  E.equal(#s:field("velocity", { flat = true }), 2 * #s:field("velocity"), "#s:field(\"velocity\", { flat = true })")
-  E.equal(#s:field("pressure", { flat = true }), #s:field("pressure"), "#s:field(\"pressure\", { flat = true })")
+  for i = 1, 6 do E.equal(flat2[i], flat[i]) end
+  E.equal(#s:field("velocity", { flat = true }), 2 * #s:field("velocity"))
+  E.equal(#s:field("pressure", { flat = true }), #s:field("pressure"))
   fails(function() s:field("position", { flt = true }) end, "scene:field: unknown key 'flt'")
   fails(function() s:field("position", "all") end, 'scene:field: which: expected "fluid"')
 end)

@@ -27,5 +27,5 @@ scc.test("a coarse 2D L-box passes the gate and the first rebar in 1.5 s", funct
   local vmax = 0
   for _, v in ipairs(scene:field("speed") or {}) do vmax = math.max(vmax, v) end
   E.that(vmax < 3, "speed out of bounds: " .. vmax)
-  E.that(#ps > 0, "#ps > 0")
+  E.that(#ps > 0)
 end)

@@ -10,8 +10,8 @@ local gate = g.box{ min = { 0.04, 0 }, max = { 0.05, 0.06 } }  -- slides up into
 scc.test("walls, a moving gate, rebars and fills: handles, errors, counts", function()
   local scene = scc.scene{ dim = 2, spacing = l0, threads = 1 }
   local walls = scene:walls(tank, { name = "tank", slip = { tau_sy = 148, eta_s = 4.36 }, layers = 3 })
-  E.that(walls.name == "tank" and walls.id == 0 and walls.particles > 0, "walls.name == \"tank\" and walls.id == 0 and walls.particles > 0")
-  E.that(tostring(walls):find("scc.wall(tank, ", 1, true), "tostring(walls):find(\"scc.wall(tank, \", 1, true)")
+  E.that(walls.name == "tank" and walls.id == 0 and walls.particles > 0)
+  E.that(tostring(walls):find("scc.wall(tank, ", 1, true))
 
   local ok, err = pcall(function() scene:walls(tank, { name = "t2", slip = { tau_sy = -1 } }) end)
   E.that(not ok and err:find("scene:walls: slip: tau_sy: expected >= 0, got -1", 1, true), err)
@@ -25,7 +25,7 @@ scc.test("walls, a moving gate, rebars and fills: handles, errors, counts", func
   -- a gate that slides up into a slot, driven by its velocity
   local gw = scene:solid_wall(gate, { name = "gate", slip = "free_slip",
                                       hidden_region = { min = { 0.03, 0.06 }, max = { 0.06, 1 } } })
-  E.that(gw.name == "gate" and gw.id == 1, "gw.name == \"gate\" and gw.id == 1")
+  E.that(gw.name == "gate" and gw.id == 1)
   local calls = 0
   scene:moving_wall(gw, { velocity = function(t) calls = calls + 1; return 0, 0.5 end })
 
@@ -34,14 +34,14 @@ scc.test("walls, a moving gate, rebars and fills: handles, errors, counts", func
   local r = scc.materials.restraint("concrete_1")
   r.reach = 0.02
   local rb = scene:rebars(bar, { name = "bar", restraint = r })
-  E.that(rb.id == 2 and rb.particles > 0, "rb.id == 2 and rb.particles > 0")
+  E.that(rb.id == 2 and rb.particles > 0)
 
   local paste = scene:material{ name = "paste", density = 2300, model = "bingham", viscosity = 50, yield_stress = 5 }
   local n = scene:fill(g.box{ min = { 0, 0 }, max = { 0.04, 0.04 } }, paste, { formwork = tank })
   E.equal(n, 16, "fill count " .. n)
   ok, err = pcall(function() scene:fill(g.box{ min = { 0, 0 }, max = { 0.04, 0.04 } }, paste, { formwork = tank }) end)
   -- a second fill of the same region is only found when the scene starts (overlap check)
-  E.that(ok, "ok")
+  E.that(ok)
   local s2 = scc.scene{ dim = 2, spacing = l0 }
   local w2 = s2:material{ name = "w" }
   E.equal(s2:fill(g.box{ min = { 0, 0 }, max = { 0.04, 0.04 } }, w2,
@@ -59,14 +59,14 @@ scc.test("a small tank with a lifted gate runs a few steps", function()
   local lifted = {}
   s:moving_wall("gate", function(t) lifted[#lifted + 1] = t; return 0, 0.1 * t end)
   local m = s:material{ name = "paste", density = 2300, model = "bingham", viscosity = 50, yield_stress = 5 }
-  E.equal(s:fill(g.box{ min = { 0, 0 }, max = { 0.04, 0.04 } }, m, { formwork = tank }), 16, "s:fill(g.box{ min = { 0, 0 }, max = { 0.04, 0.04 } }, m, { formwork = tank })")
+  E.equal(s:fill(g.box{ min = { 0, 0 }, max = { 0.04, 0.04 } }, m, { formwork = tank }), 16)
   local c = s:count()
-  E.that(c.fluid == 16 and c.wall > 0 and c.dummy > 0 and c.boundary == c.wall + c.dummy, "c.fluid == 16 and c.wall > 0 and c.dummy > 0 and c.boundary == c.wall + c.dummy")
+  E.that(c.fluid == 16 and c.wall > 0 and c.dummy > 0 and c.boundary == c.wall + c.dummy)
   local res = s:run{ t_end = 1, max_steps = 3, progress = false }
-  E.that(res.steps == 3 and res.stop_reason == "steps", "res.steps == 3 and res.stop_reason == \"steps\"")
+  E.that(res.steps == 3 and res.stop_reason == "steps")
   E.that(#lifted >= 1, "the wall motion is called")
   local h = s:surface_height{ x = 0.02 }
   E.that(h > 0.02 and h < 0.05, "surface height " .. h)
   local st = s:box_stats{ min = { 0, 0 }, max = { 0.04, 0.04 }, field = "pressure", material = m }
-  E.that(st.count > 0 and st.mean == st.mean, "st.count > 0 and st.mean == st.mean")
+  E.that(st.count > 0 and st.mean == st.mean)
 end)

@@ -31,7 +31,7 @@ scc.test("zones: lower, upper and total CA fractions and depths by hand", functi
   near(z[1].upper, 0.0, 1e-12, "A upper")
   near(z[1].total, 0.3, 1e-12, "A total")
   near(z[1].depth, 0.06, 1e-12, "A depth")
-  E.that(z[1].name == "A" and z[1].count == 60, "z[1].name == \"A\" and z[1].count == 60")
+  E.that(z[1].name == "A" and z[1].count == 60)
   -- B: 8 columns of 6 (split at 30 mm: 3 lower, 3 upper CA) and 2 of 5 (split at 25 mm: k = 0, 1
   -- lower, k = 2 exactly at the split counts half to each layer, k = 3, 4 upper CA).
   -- upper weight 8*3 + 2*2.5 = 29, CA 8*3 + 2*2 = 28: 28/29; lower 0;
@@ -42,7 +42,7 @@ scc.test("zones: lower, upper and total CA fractions and depths by hand", functi
   near(z[2].depth, 0.058, 1e-12, "B depth")
   -- a box: the lower 30 mm everywhere: 60 particles, the 18 CA of A
   local f, c, n = seg.fraction_in_box(set, { 0, 0, 0 }, { 0.1, 0.02, 0.03 })
-  E.that(c == 18 and n == 60, "c == 18 and n == 60")
+  E.that(c == 18 and n == 60)
   near(f, 0.3, 1e-12, "box")
   local f0 = seg.fraction_in_box(set, { 2, 2, 2 }, { 3, 3, 3 })
   E.that(f0 ~= f0, "an empty box gives NaN")

@@ -22,7 +22,7 @@ local function case(stop_at, restart)
   -- the second layer, 0.1 m above the settled first one
   local pts = {}
   for i = 0, 9 do for j = 0, 2 do pts[#pts + 1] = 0.055 + i * 0.01; pts[#pts + 1] = 0.155 + j * 0.01 end end
-  E.equal(scene:add_particles("paste", pts), 30, "scene:add_particles(\"paste\", pts)")
+  E.equal(scene:add_particles("paste", pts), 30)
   local ok, err = pcall(scene.run, scene, { t_end = 0.08, progress = false, checkpoint = ck,
     on_step = function(info) if stop_at and info.time > stop_at then error("stopped") end end })
   return scene, n1, ok, err
@@ -49,8 +49,8 @@ scc.test("stopped in the second run, continued from its checkpoint: as if never 
   local again = case(nil, dir .. "/staged.ckpt.h5")
   E.equal(again:count().fluid, c.fluid, "particles after the restart: " .. again:count().fluid)
   local a, b = ref:field("position", "fluid", { flat = true }), again:field("position", "fluid", { flat = true })
-  E.equal(#a, #b, "#a")
+  E.equal(#a, #b)
   for k = 1, #a do E.equal(a[k], b[k], ("position %d differs after the restart: %.17g vs %.17g"):format(k, a[k], b[k])) end
-  E.equal(again:time(), ref:time(), "again:time()")
+  E.equal(again:time(), ref:time())
   os.execute(("rm -rf %q"):format(dir))
 end)

@@ -18,12 +18,14 @@ end
 
 scc.test("scc.expect: values returned, failures named by place, what and numbers", function()
   -- expectations that hold return their value; failures name the place, what and the numbers
-  E.equal(E.near(1.0, 1.05, 0.1), 1.0, "E.near(1.0, 1.05, 0.1)")
-  E.equal(E.between(2, 1, 3), 2, "E.between(2, 1, 3)")
-  E.equal(E.equal("a", "a"), "a", "E.equal(\"a\", \"a\")")
-  E.that(E.that(true), "E.that(true)")
-  E.that(E.error(function() error("boom 42") end, "boom").."" ~= "", "E.error(function() error(\"boom 42\") end, \"boom\")..\"\" ~= \"\"")
-  local line = debug.getinfo(1, "l").currentline; has(message(function() E.near(1.3, 1.0, 0.1, "h_I") end), "test_suite_runner.lua:" .. line .. ": h_I: expected 1 +- 0.1, got 1.3 (off by 0.3)", "near")
+  E.equal(E.near(1.0, 1.05, 0.1), 1.0)
+  E.equal(E.between(2, 1, 3), 2)
+  E.equal(E.equal("a", "a"), "a")
+  E.that(E.that(true))
+  E.that(E.error(function() error("boom 42") end, "boom").."" ~= "")
+  local line = debug.getinfo(1, "l").currentline + 1  -- the line of the E.near below
+  has(message(function() E.near(1.3, 1.0, 0.1, "h_I") end),
+      "test_suite_runner.lua:" .. line .. ": h_I: expected 1 +- 0.1, got 1.3 (off by 0.3)", "near")
   has(message(function() E.near(0 / 0, 1.0, 0.1, "h") end), "h: expected 1 +- 0.1, got", "near NaN")
   has(message(function() E.near(nil, 1.0, 0.1, "h") end), "h: expected 1 +- 0.1, got nil", "near nil")
   has(message(function() E.near(1, 1, -1) end), "scc.expect.near: tolerance: expected >= 0, got -1", "near misuse")
