@@ -97,6 +97,12 @@ int Scene::Impl::surface_guard() {
     const Vec3& nrm = p.normal[jw];
     const double h = domain.delta(p.position[jw], p.position[i]).dot(nrm) - 0.5 * l0;
     if (h >= h_min) continue;
+    // Behind the plane of the wall particles themselves (h < -l0/2) the particle is not at the
+    // surface but in or over the wall: on the rim of an open tank it sits over the top row, whose
+    // patch covers it, and the push along the side face's normal threw it 1.2 l0 back into the tank
+    // at any dt (the 3D dam break at 0.55 s, docs/stability.md). Such a particle is left to the
+    // pressure and the collision guard; one that leaks through a wall is caught by check_state.
+    if (h < -0.5 * l0) continue;
     p.position[i] += (h_min - h) * nrm;
     const double vn = (p.velocity[i] - p.velocity[jw]).dot(nrm);
     if (vn < 0) p.velocity[i] -= vn * nrm;

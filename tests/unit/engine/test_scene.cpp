@@ -224,6 +224,37 @@ TEST_CASE("the collision guard measures thin bars by their contact distance") {
   CHECK(run(0.008) == 0);
 }
 
+// The wall-surface guard (stages/guards.cpp) puts fluid that came closer than 0.3 l0 to a wall's
+// surface back there; a particle behind the wall particles' own plane -- on the rim of an open
+// tank, over the top row of a side wall -- is in or over the wall and is left alone (pushing it
+// along the side face's normal threw it 1.1 l0 into the tank at any dt).
+TEST_CASE("surface guard: fluid in front of a wall is put back, fluid over the wall's rim is left") {
+  SceneDef d;
+  d.dim = 2;
+  d.spacing = 0.01;
+  d.gravity = Vec3::Zero();
+  d.threads = 1;
+  Scene s(d);
+  const auto t = make_tank(0, 0, 20, 10, d.spacing);  // walls up to the row centred at y = 9.5 l0
+  WallDef wd;
+  wd.name = "tank";
+  s.add_wall(wd, t.walls);
+  const int m = s.add_material(MaterialDef{"f", 1000, rheology::Newtonian{1e-3}});
+  const double l0 = d.spacing;
+  // In front of the left wall (its particles at x = -0.5 l0, surface at 0): 0.05 l0 from it.
+  // On the rim: over the top row (0.45 l0 above its centre), 0.3 l0 behind the first layer's plane.
+  s.add_fluid(m, std::vector<Vec3>{Vec3(0.05 * l0, 5.5 * l0, 0), Vec3(-0.8 * l0, 9.95 * l0, 0)});
+  REQUIRE_NOTHROW(s.step());
+  const Particles& p = s.particles();
+  std::vector<Vec3> fluid;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == ParticleKind::fluid) fluid.push_back(p.position[i]);
+  REQUIRE(fluid.size() == 2);
+  CHECK(fluid[0].x() >= 0.3 * l0 - 1e-12);       // put back 0.3 l0 in front of the surface
+  CHECK(fluid[0].x() < 0.4 * l0);
+  CHECK((fluid[1] - Vec3(-0.8 * l0, 9.95 * l0, 0)).norm() < 0.3 * l0);  // left on the rim
+}
+
 // PMS rigid clusters (engine/src/sim/bodies.cpp).
 namespace {
 std::unique_ptr<Scene> body_scene(double rho_body, Vec3 velocity, Vec3 gravity) {
