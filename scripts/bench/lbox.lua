@@ -2,7 +2,7 @@
 -- spacing: `warm` seconds of flow untimed, then `steps` timed steps; prints the particle counts, the
 -- seconds per step split by stage, the solver iterations per step and the peak memory per particle.
 --   sccflow scripts/bench/lbox.lua [--set spacing=0.01 --set steps=10 --set warm=0 --set threads=2]
---        [--set set_KEY=VALUE: a scene option, e.g. set_solver_tolerance=1e-6]
+--        [--scene KEY=VALUE: a scene option over the benchmark's, e.g. solver_tolerance=1e-4]
 --        [--set checkpoint=FILE: the warm run writes a checkpoint at its end; a later
 --         `sccflow scripts/bench/lbox.lua ... --restart FILE` skips the warm run and times the
 --         steps after it, so variants of the engine or of its options are timed from one state]
@@ -13,15 +13,9 @@ local spacing = scc.param("spacing", 0.01)
 local steps = scc.param("steps", 10)
 local warm = scc.param("warm", 0)
 local threads = scc.param("threads", 2)
-local extra = {}
-for k, v in pairs(params or {}) do
-  local key = k:match("^set_(.+)$")
-  if key then extra[key] = v end
-end
 local m = scc.materials.table4("concrete_1")
 m.name, m.density = "concrete_1", 2300
 local opts = { dt_max = 2e-3, threads = threads }
-for k, v in pairs(extra) do opts[k] = v end
 local scene, info = lbox.build(m, { spacing = spacing, wall_slip = { tau_sy = 148, eta_s = 4.36 },
                                     restraint = { a = 1090, b = 1180, gamma_f = 0.76 }, scene = opts })
 local c = scene:count()

@@ -3,7 +3,7 @@
 -- the steps and the wall time, as a table; the last column is the largest height difference from
 -- the smallest dt_max at the last time. 2D, so a study of many dt runs in minutes.
 --   sccflow scripts/studies/lbox2d_dt.lua [--set dts=0.0005,0.001,0.002,0.004,0.008]
---        [--set times=1,2,5,10,20] [--set spacing=0.01] [--set set_KEY=VALUE (a scene option)]
+--        [--set times=1,2,5,10,20] [--set spacing=0.01] [--scene KEY=VALUE: a scene option, e.g. solver_tolerance=1e-4]
 local scc = require "scc"
 local lbox = require "scc.lbox"
 
@@ -16,17 +16,11 @@ local dts = list(scc.param("dts", "0.0005,0.001,0.002,0.004,0.008"))
 local times = list(scc.param("times", "1,2,5,10,20"))
 local spacing = scc.param("spacing", 0.01)
 local courant = scc.param("courant", 0.2)
-local extra = {}
-for k, v in pairs(params or {}) do
-  local key = k:match("^set_(.+)$")
-  if key then extra[key] = v end
-end
 
 local function one(dt)
   local m = scc.materials.table4("concrete_1")
   m.name, m.density = "concrete_1", 2300
   local scene_opts = { dt_max = dt, courant = courant, threads = 1 }
-  for k, v in pairs(extra) do scene_opts[k] = v end
   local scene, info = lbox.build(m, { dim = 2, spacing = spacing,
     wall_slip = { tau_sy = 148, eta_s = 4.36 }, restraint = { a = 1090, b = 1180, gamma_f = 0.76 },
     scene = scene_opts })
@@ -50,8 +44,8 @@ end
 local results = {}
 for k, dt in ipairs(dts) do results[k] = one(dt) end
 local function mm(v) return v == v and ("%6.1f"):format(v * 1000) or "    --" end
-print(("2D L-box, concrete No. 1, l0 = %g mm, courant %g%s"):format(spacing * 1000, courant,
-      next(extra) and " (scene options changed)" or ""))
+print(("2D L-box, concrete No. 1, l0 = %g mm, courant %g (sccflow --scene options apply over these)"):format(
+      spacing * 1000, courant))
 print("dt_max(ms)  t(s)    h_I   h_II  h_III   h_IV  front  steps  wall(s)  max|dh| vs first (mm)  iterations v/p per step")
 for k, dt in ipairs(dts) do
   for j, row in ipairs(results[k]) do
