@@ -13,7 +13,7 @@ namespace scc::mps {
 
 void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_t> query,
                           std::span<const std::uint8_t> target, double radius, const Domain& domain,
-                          std::span<const std::uint8_t> second) {
+                          std::span<const std::uint8_t> second, double near_radius) {
   const std::size_t n = pos.size();
   count_.assign(n, 0);
   start_.assign(n, 0);
@@ -124,6 +124,16 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
   auto& start = start_;
   count.assign(n, 0);
   start.assign(n, 0);
+  const bool with_near = near_radius > 0 && near_radius < radius;
+  const double near2 = near_radius * near_radius;
+  if (with_near) {
+    near_buf_.resize(nthreads);
+    for (auto& b : near_buf_) b.clear();
+    near_count_.assign(n, 0);
+    near_start_.assign(n, 0);
+  } else {
+    near_buf_.clear();
+  }
   auto pass = [&](const std::uint8_t* mask) {
 #pragma omp parallel num_threads(nthreads)
     {
@@ -141,6 +151,13 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
           std::sort(b.begin() + first, b.end());
           start[i] = static_cast<std::int64_t>(first);
           count[i] = static_cast<std::int64_t>(b.size() - first);
+          if (with_near) {
+            auto& nb = near_buf_[t];
+            near_start_[i] = static_cast<std::int64_t>(nb.size());
+            for (std::size_t k = first; k < b.size(); ++k)
+              if (domain.delta(pos[i], pos[b[k]]).squaredNorm() < near2) nb.push_back(b[k]);
+            near_count_[i] = static_cast<std::int64_t>(nb.size()) - near_start_[i];
+          }
         }
     }
   };
@@ -170,6 +187,13 @@ void NeighbourList::drop_targets(std::span<const std::uint8_t> drop) {
       if (!drop[list[k]]) list[out++] = list[k];
     count_[i] = out;
     pairs_ += static_cast<std::size_t>(out);
+    if (!near_buf_.empty()) {
+      std::int32_t* nl = near_buf_[i / chunk_].data() + near_start_[i];
+      std::int64_t nout = 0;
+      for (std::int64_t k = 0; k < near_count_[i]; ++k)
+        if (!drop[nl[k]]) nl[nout++] = nl[k];
+      near_count_[i] = nout;
+    }
   }
 }
 

@@ -188,7 +188,7 @@ struct Scene::Impl : State {
   std::int32_t nearest_wall(std::size_t i, Accept&& accept) const {
     double best = 1.5 * def.spacing;
     std::int32_t found = -1;
-    for (auto j : nbr.of(i)) {
+    for (auto j : nbr.near(i)) {
       if (p.kind[j] != ParticleKind::wall || !accept(walls[p.wall[j]])) continue;
       const double d = domain.delta(p.position[i], p.position[j]).norm();
       if (d < best) { best = d; found = j; }

@@ -31,7 +31,7 @@ Vec3 Scene::Impl::pressure_gradient(std::size_t i, const std::vector<Vec3>& pos,
   mps::MomentMatrix m;
   Vec3 b = Vec3::Zero(), s = Vec3::Zero();
   double pmin = pr[i];
-  for (auto j : nbr.of(i)) {
+  for (auto j : nbr.near(i)) {
     if (!take(j)) continue;
     const Vec3 r = domain.delta(pos[i], pos[j]);
     const double d2 = r.squaredNorm();
@@ -49,7 +49,7 @@ Vec3 Scene::Impl::pressure_gradient(std::size_t i, const std::vector<Vec3>& pos,
     if (def.dim == 2) G.z() = 0;
     if (!repulsive) return G;
     double q = 0;
-    for (auto j : nbr.of(i)) {
+    for (auto j : nbr.near(i)) {
       if (!take(j)) continue;
       const Vec3 r = domain.delta(pos[i], pos[j]);
       if (weight(r.norm(), re) > 0) q = std::min(q, pr[j] - pr[i] - G.dot(r));

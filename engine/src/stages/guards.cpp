@@ -80,7 +80,7 @@ int Scene::Impl::surface_guard() {
     if (p.kind[i] != ParticleKind::fluid) continue;
     std::int32_t jw = -1;
     double best = 1.5 * l0;
-    for (auto j : nbr.of(i)) {
+    for (auto j : nbr.near(i)) {
       if (p.kind[j] != ParticleKind::wall) continue;
       const WallState& w = walls[p.wall[j]];
       // Moving walls are left out: the edge of a lifting gate pushed fluid into the floor.

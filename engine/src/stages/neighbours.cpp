@@ -52,8 +52,12 @@ void Scene::Impl::build_lists(const std::vector<Vec3>& at) {
     query[i] = p.active[i] && p.kind[i] == ParticleKind::fluid;
     walls_near[i] = p.active[i] && p.kind[i] == ParticleKind::wall;
   }
-  const double radius = std::max(def.re_laplacian, def.re_density) * def.spacing + def.neighbour_skin * def.spacing;
-  nbr.build(at, query, target, radius, domain, walls_near);
+  const double skin = def.neighbour_skin * def.spacing;
+  const double radius = std::max(def.re_laplacian, def.re_density) * def.spacing + skin;
+  // The near sub-lists serve the operators of radius re_density and the wall tests (1.5 l0): the
+  // gradient, the strain rate, the number density and the guards scan a third of the pairs.
+  const double near = std::max(def.re_density, 1.5) * def.spacing + skin;
+  nbr.build(at, query, target, radius, domain, walls_near, near);
   lists_valid = true;
   lists_hidden = false;
 }

@@ -36,7 +36,9 @@ void Scene::Impl::free_surface() {
     double nd = 0;
     int cnt = 0;
     bool fluid_near = p.kind[i] == ParticleKind::fluid;
-    for (auto j : nbr.of(i)) {
+    // A fluid particle needs only the pairs within re_density; a wall particle looks for fluid
+    // within re_laplacian.
+    for (auto j : fluid_near ? nbr.near(i) : nbr.of(i)) {
       const double d = domain.delta(p.r_star[i], p.r_star[j]).norm();
       const double w = weight(d, re);
       if (w > 0) { nd += w; ++cnt; }

@@ -29,7 +29,7 @@ void Scene::Impl::compute_rheology(double dt) {
     Mat3 S = Mat3::Zero();
     mps::MomentMatrix M;
     double sw = 0, swp = 0;
-    for (auto j : nbr.of(i)) {
+    for (auto j : nbr.near(i)) {
       if (is_boundary(p.kind[j]) && walls[p.wall[j]].def.slip != WallSlip::no_slip) continue;
       const Vec3 r = domain.delta(p.position[i], p.position[j]);
       const double d2 = r.squaredNorm();

@@ -91,21 +91,37 @@ TEST_CASE("neighbour search equals brute force, with and without periodic axis")
       dom.lo = Vec3(0, 0, 0);
       dom.hi = Vec3(1, 0, 0);
     }
-    const double r = 0.09;
+    const double r = 0.09, r_near = 0.05;
     NeighbourList nl;
-    nl.build(pos, query, target, r, dom);
-    std::size_t total = 0;
+    nl.build(pos, query, target, r, dom, {}, r_near);
+    std::size_t total = 0, total_near = 0;
     for (std::size_t i = 0; i < pos.size(); ++i) {
-      std::vector<std::int32_t> brute;
+      std::vector<std::int32_t> brute, brute_near;
       if (query[i])
-        for (std::size_t j = 0; j < pos.size(); ++j)
-          if (j != i && target[j] && dom.delta(pos[i], pos[j]).norm() < r) brute.push_back(std::int32_t(j));
+        for (std::size_t j = 0; j < pos.size(); ++j) {
+          const double d = dom.delta(pos[i], pos[j]).norm();
+          if (j != i && target[j] && d < r) brute.push_back(std::int32_t(j));
+          if (j != i && target[j] && d < r_near) brute_near.push_back(std::int32_t(j));
+        }
       auto got = nl.of(i);
       std::vector<std::int32_t> g(got.begin(), got.end());
       REQUIRE(g == brute);
+      auto got_near = nl.near(i);  // the sub-list within r_near, in the same order
+      REQUIRE(std::vector<std::int32_t>(got_near.begin(), got_near.end()) == brute_near);
       total += g.size();
+      total_near += brute_near.size();
     }
     CHECK(total > 1000);  // the test actually exercises pairs
+    CHECK(total_near > 100);
+    CHECK(total_near < total);
+    // Dropped targets leave both lists.
+    std::vector<std::uint8_t> drop(pos.size(), 0);
+    for (std::size_t j = 0; j < pos.size(); j += 3) drop[j] = 1;
+    nl.drop_targets(drop);
+    for (std::size_t i = 0; i < pos.size(); ++i) {
+      for (auto j : nl.of(i)) REQUIRE(!drop[j]);
+      for (auto j : nl.near(i)) REQUIRE(!drop[j]);
+    }
   }
 }
 

@@ -21,10 +21,17 @@ class NeighbourList {
   // second[i] get a list too, but only if they are in a query particle's list (walls near fluid).
   void build(std::span<const Vec3> pos, std::span<const std::uint8_t> query,
              std::span<const std::uint8_t> target, double radius, const Domain& domain,
-             std::span<const std::uint8_t> second = {});
+             std::span<const std::uint8_t> second = {}, double near_radius = 0);
 
   std::span<const std::int32_t> of(std::size_t i) const {
     return {buf_[i / chunk_].data() + start_[i], static_cast<std::size_t>(count_[i])};
+  }
+  // The pairs within near_radius at the build (all of of(i) if the build had none), in the order
+  // of of(i): a sum over them equals the sum over of(i) of terms that vanish beyond near_radius.
+  // (0 < near_radius < radius: each particle also gets this sub-list, for operators of shorter reach.)
+  std::span<const std::int32_t> near(std::size_t i) const {
+    if (near_buf_.empty()) return of(i);
+    return {near_buf_[i / chunk_].data() + near_start_[i], static_cast<std::size_t>(near_count_[i])};
   }
   std::size_t pairs() const { return pairs_; }
   // Drops every entry j with drop[j] != 0 from every list, keeping the order (one pass over the
@@ -38,6 +45,8 @@ class NeighbourList {
   // that built it, buf_[i / chunk_] (kept between builds: no allocation once they are large enough).
   std::vector<std::vector<std::int32_t>> buf_;
   std::vector<std::int64_t> count_, start_;
+  std::vector<std::vector<std::int32_t>> near_buf_;  // the near sub-lists, laid out as buf_; empty: none
+  std::vector<std::int64_t> near_count_, near_start_;
   std::size_t chunk_ = 1, pairs_ = 0;
 };
 
