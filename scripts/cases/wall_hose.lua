@@ -44,7 +44,12 @@ while z < H - cover do
   for _, y in ipairs(yh) do bars[#bars + 1] = g.bar{ a = { cover, y, z }, b = { L - cover, y, z }, radius = r } end
   z = z + bar_step
 end
-scene:rebars(bars, { name = "cage", restraint = { a = 1090, b = 1180, gamma_f = 0.76 } })
+-- The bars slip as the form does (steel, Table 4's wall slip): at 25 mm a bar is a line of
+-- particles whose no-slip coupling reaches 2-3 l0, and with the pre-yield viscosity it held the
+-- stream falling 1.6 l0 from the top bars until the concrete stood up to the exit (docs/casting.md).
+local bar_slip = scc.param("bar_slip", "form")   -- "form" or "none" (no-slip bars)
+scene:rebars(bars, { name = "cage", slip = bar_slip == "form" and { tau_sy = 148, eta_s = 4.36 } or nil,
+                     restraint = { a = 1090, b = 1180, gamma_f = 0.76 } })
 local concrete = scc.materials.table4("concrete_1")
 concrete.name = "concrete"
 concrete.density = 2300
@@ -56,14 +61,16 @@ local whole = casting.region(scene, region, { formwork = form, bars = bars, name
 local q = rate * 1e-3
 local t_fill = whole.volume / q
 -- The hose end 0.1 m above the form, across the middle of its thickness, moving to and fro
--- between 0.1 m from either end; a 0.1 m x 0.075 m exit pouring straight down between the bars.
+-- between 0.1 m from either end; a 0.1 m x 0.05 m exit (8 lattice points at 25 mm) pouring
+-- straight down between the bars: the top horizontal bars' axes are 0.104 m apart, and the
+-- exit's two rows of particles pass them 1.6 l0 from their axes (a row more would land on them).
 local x0, x1 = 0.1, L - 0.1
 local function hose_x(t)
   local span = x1 - x0
   local s = (hose_speed * t) % (2 * span)
   return s < span and x0 + s or x1 - (s - span)
 end
-scene:inlet{ name = "hose", material = "concrete", shape = "rectangle", width = 0.1, depth = 0.075,
+scene:inlet{ name = "hose", material = "concrete", shape = "rectangle", width = 0.1, depth = scc.param("hose_depth", 0.05),
              direction = { 0, 0, -1 }, rate = rate, unit = "L/s", speed = exit_speed,
              position = function(t) return hose_x(t), T / 2, H + 0.1 end }
 print(string.format("wall %.1f x %.1f x %.1f m, %d bars of %.0f mm (cover %.0f mm); %.0f mm particles; %.1f L to pour at %g L/s: %.1f s",
@@ -114,6 +121,8 @@ for i = 1, #series.t, every do
 end
 print(string.format("poured %.1f L, in place %.1f L, went over the top %d particles", c.poured * 1000, c.in_place * 1000,
                     r1.removed + r2.removed))
+local h = c.inlets.hose
+print(string.format("hose: asked %.1f L, poured %.1f L, owed %.2f L when it stopped", h.asked * 1000, h.poured * 1000, h.owed * 1000))
 print(string.format("unfilled at the end: %.2f L (%.2f %% of the form; lattice points with no concrete within 0.75 l0)",
                     whole:unfilled(scene) * 1000, 100 * (1 - whole:filled(scene))))
 print("sequence written to " .. tostring(r2.output) .. " (stages filling, settling)")

@@ -22,13 +22,15 @@ void check_finite_positive(const std::string& what, double v) {
   if (!(std::isfinite(v) && v > 0)) throw ConfigError(expected(what, "> 0", v));
 }
 
-// 1D lattice coordinates origin + (i + 1/2) l0 in [lo, hi].
-std::vector<double> lattice_range(double lo, double hi, double origin, double l0) {
+// 1D lattice coordinates origin + (i + 1/2) l0 in [lo, hi], or in [lo, hi) when half_open: a
+// rectangle's side of n l0 then holds n points wherever it lies (with both ends in, a side whose
+// ends fall on lattice points holds n + 1, and an exit 3 l0 deep poured 4 l0 wide).
+std::vector<double> lattice_range(double lo, double hi, double origin, double l0, bool half_open) {
   std::vector<double> out;
   const double eps = 1e-9 * l0;
   for (long i = static_cast<long>(std::floor((lo - origin) / l0 - 0.5)) - 1;; ++i) {
     const double x = origin + (double(i) + 0.5) * l0;
-    if (x > hi + eps) break;
+    if (half_open ? x >= hi - eps : x > hi + eps) break;
     if (x >= lo - eps) out.push_back(x);
   }
   return out;
@@ -247,8 +249,10 @@ std::vector<Vec3> Scene::Impl::exit_points(int k, const Vec3& c) const {
                             format_vec(dir) + ", got " + format_vec(d.width_axis));
       }
     }
-    const auto us = lattice_range(c[u] - hu, c[u] + hu, d.lattice_origin[u], l0);
-    const auto vs = v >= 0 ? lattice_range(c[v] - hv, c[v] + hv, d.lattice_origin[v], l0) : std::vector<double>{0.0};
+    // A rectangle takes the points in [c - w/2, c + w/2) along each side, so that its exit area is
+    // its own (sides that are whole multiples of l0); a disc the points within its radius.
+    const auto us = lattice_range(c[u] - hu, c[u] + hu, d.lattice_origin[u], l0, !disc);
+    const auto vs = v >= 0 ? lattice_range(c[v] - hv, c[v] + hv, d.lattice_origin[v], l0, !disc) : std::vector<double>{0.0};
     for (double xu : us)
       for (double xv : vs) {
         if (!keep(xu - c[u], v >= 0 ? xv - c[v] : 0.0)) continue;
