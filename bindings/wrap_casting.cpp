@@ -246,8 +246,10 @@ int scene_remove_wall(lua_State* L) {
 }
 
 void push_inlet_totals(lua_State* L, const InletTotals& t) {
-  lua_createtable(L, 0, 6);
+  lua_createtable(L, 0, 8);
   set_number(L, "poured", t.poured);
+  set_number(L, "blocked", t.blocked);
+  set_number(L, "owed_max", t.owed_max);
   set_integer(L, "particles", t.particles);
   set_number(L, "owed", t.owed);
   set_number(L, "asked", t.asked);

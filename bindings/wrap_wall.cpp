@@ -98,8 +98,9 @@ void read_wall_name(lua_State* L, int opts, const char* fname, SceneBox& box, Wa
   a.def.name = get_string(L, opts, fname, "name", a.default_name);
 }
 
-int add_wall(lua_State* L, SceneBox& box, WallArgs& a, const char* fname) {
+int add_wall(lua_State* L, SceneBox& box, WallArgs& a, const char* fname, int* wall_id = nullptr) {
   int id = protect(L, fname, [&] { return box.scene->add_wall(a.def, a.particles); });
+  if (wall_id) *wall_id = id;
   push_wall_handle(L, a.def.name, id, a.particles.position.size());
   a = WallArgs{};  // free the particle arrays now, not when the collector gets to the scratch
   return 1;
@@ -192,8 +193,12 @@ int scene_rebars(lua_State* L) {
   lua_pop(L, 1);
   geometry::Lattice lat = lattice_of(box);
   a.particles = protect(L, fname, [&] { return geometry::sample_bars(a.bars, lat); });
-  int n = add_wall(L, box, a, fname);
-  if (r) protect(L, fname, [&] { box.scene->add_rebar_restraint(*r); });
+  int wall = -1;
+  int n = add_wall(L, box, a, fname, &wall);
+  if (r) {
+    r->wall = wall;  // the bars' wall: taking it away ends the restraint
+    protect(L, fname, [&] { box.scene->add_rebar_restraint(*r); });
+  }
   return n;
 }
 

@@ -138,6 +138,49 @@ print(n, ','.join(f['meta/stages'][k].attrs['name'] for k in sorted(f['meta/stag
   print("test_casting: h5py read " .. line)
 end
 
+-- a wall of bars taken away takes its restraint (Eq. 17) with it: a scene whose restrained bars
+-- were removed runs as the one whose bars had none, bit for bit; with the bars in place the
+-- restraint changes the normal stress (so the comparison can fail)
+do
+  local function bars(restraint, remove)
+    local s = scc.scene{ dim = 2, spacing = 0.01, threads = 1, dt_max = 0.002 }
+    local tank = g.open_box{ min = { 0, 0 }, max = { 0.12, 0.1 } }
+    s:walls(tank, { name = "tank", slip = { tau_sy = 148, eta_s = 4.36 } })
+    local bar = g.bar{ center = { 0.06, 0.03 }, radius = 0.003 }
+    s:rebars(bar, { name = "bar", restraint = restraint and scc.materials.restraint("concrete_1") or nil })
+    local c = scc.materials.table4("concrete_1")
+    c.name = "concrete"
+    local m = s:material(c)
+    s:fill(g.box{ min = { 0, 0 }, max = { 0.12, 0.06 } }, m, { formwork = tank, bars = { bar } })
+    if remove == "before" then s:remove_wall("bar", { release = true }) end
+    s:run{ t_end = 0.02, progress = false }
+    if remove == "between" then s:remove_wall("bar", { release = true }) end
+    s:run{ t_end = 0.06, progress = false }
+    return s
+  end
+  local function same(a, b, name)
+    local x, y = a:field(name, "fluid", { flat = true }), b:field(name, "fluid", { flat = true })
+    if #x ~= #y then return false end
+    for k = 1, #x do if x[k] ~= y[k] then return false end end
+    return true
+  end
+  assert(not same(bars(true), bars(false), "normal_stress"), "the restraint did not act on the bars in place")
+  local gone, none = bars(true, "before"), bars(false, "before")
+  for _, f in ipairs({ "normal_stress", "velocity", "position" }) do
+    assert(same(gone, none, f), f .. ": the restraint of a removed wall of bars still acts")
+  end
+  -- removed between stages: from then on no particle counts a restraint strain (it would go on)
+  local function strained(s)
+    local n = 0
+    for _, v in ipairs(s:field("restraint_strain", "fluid")) do n = n + (v ~= 0 and 1 or 0) end
+    return n
+  end
+  assert(strained(bars(true)) > 0, "no particle counts a restraint strain with the bars in place")
+  local later = strained(bars(true, "between"))
+  assert(later == 0, later .. " particles count a restraint strain after their bars were taken away")
+  print("test_casting: a removed wall of bars leaves no restraint")
+end
+
 -- stopped inside the second stage, continued from its checkpoint: the same end, bit for bit
 local _, err = sequence(0.071)
 assert(tostring(err):find("stopped", 1, true), tostring(err))

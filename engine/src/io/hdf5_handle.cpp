@@ -132,6 +132,12 @@ Handle open_group(hid_t parent, const std::string& name, const std::string& path
   return Handle(check_id(H5Gopen2(parent, name.c_str(), H5P_DEFAULT), "cannot open group " + name, path), H5Gclose);
 }
 
+bool has_attribute(hid_t obj, const std::string& name) {
+  const htri_t e = H5Aexists(obj, name.c_str());
+  H5Eclear2(H5E_DEFAULT);
+  return e > 0;
+}
+
 bool has_link(hid_t parent, const std::string& name) {
   const htri_t e = H5Lexists(parent, name.c_str(), H5P_DEFAULT);
   H5Eclear2(H5E_DEFAULT);

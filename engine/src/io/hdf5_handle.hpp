@@ -63,6 +63,7 @@ void write_dataset(hid_t group, const std::string& name, hid_t file_type, hid_t 
 // Reading (checkpoints, a run writer that continues a file).
 Handle open_group(hid_t parent, const std::string& name, const std::string& path);
 bool has_link(hid_t parent, const std::string& name);
+bool has_attribute(hid_t obj, const std::string& name);
 double read_double_attribute(hid_t obj, const std::string& name, const std::string& path);
 std::int64_t read_int_attribute(hid_t obj, const std::string& name, const std::string& path);
 std::string read_string_attribute(hid_t obj, const std::string& name, const std::string& path);

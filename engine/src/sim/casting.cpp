@@ -435,7 +435,13 @@ void Scene::Impl::pour_inlets(double t, double dt, StepReport& rep) {
     }
     const long can = static_cast<long>(std::floor(st.totals.owed / vol + 1e-9));
     if (static_cast<long>(free.size()) > can) free.resize(static_cast<std::size_t>(std::max(0L, can)));
+    // Behind by a whole layer or more after the step: the exit is (partly) blocked.
+    auto account = [&] {
+      st.totals.owed_max = std::max(st.totals.owed_max, st.totals.owed);
+      if (st.totals.owed >= layer * (1 - 1e-9)) st.totals.blocked += t1 - t0;
+    };
     if (free.empty()) {
+      account();
       if (st.totals.owed > 3 * layer && inlet_warned.size() <= std::size_t(k)) inlet_warned.resize(std::size_t(k) + 1, 0);
       if (st.totals.owed > 3 * layer && !inlet_warned[k] && progress_warnings) {
         inlet_warned[k] = 1;
@@ -454,6 +460,7 @@ void Scene::Impl::pour_inlets(double t, double dt, StepReport& rep) {
     if (st.totals.t_first < 0) st.totals.t_first = t;
     st.totals.t_last = t;
     rep.poured += static_cast<int>(n);
+    account();
   }
 }
 

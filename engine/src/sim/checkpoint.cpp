@@ -253,6 +253,8 @@ void Scene::Impl::write_checkpoint(const std::string& path) const {
         io::h5::write_attribute(h.get(), "asked", t.asked, tmp);
         io::h5::write_attribute(h.get(), "t_first", t.t_first, tmp);
         io::h5::write_attribute(h.get(), "t_last", t.t_last, tmp);
+        io::h5::write_attribute(h.get(), "blocked", t.blocked, tmp);
+        io::h5::write_attribute(h.get(), "owed_max", t.owed_max, tmp);
       }
     }
     {
@@ -434,6 +436,9 @@ void Scene::Impl::read_checkpoint(const std::string& path) {
       st.totals.asked = io::h5::read_double_attribute(h.get(), "asked", path);
       st.totals.t_first = io::h5::read_double_attribute(h.get(), "t_first", path);
       st.totals.t_last = io::h5::read_double_attribute(h.get(), "t_last", path);
+      // Checkpoints written before the blocked time was counted have neither: 0.
+      if (io::h5::has_attribute(h.get(), "blocked")) st.totals.blocked = io::h5::read_double_attribute(h.get(), "blocked", path);
+      if (io::h5::has_attribute(h.get(), "owed_max")) st.totals.owed_max = io::h5::read_double_attribute(h.get(), "owed_max", path);
       inlets.push_back(std::move(st));
     }
   }

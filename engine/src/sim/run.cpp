@@ -148,6 +148,10 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step, const ProbeSp
                  "(then: %s; now: %s)\n", text(R.parameters).c_str(), text(d.parameters).c_str());
   }
   const double wall0 = omp_get_wtime();
+  // Each inlet's blocked time before this run (a resumed run: before the restart), for the note
+  // at its end.
+  std::vector<double> blocked0(s.inlet_defs.size(), 0.0);
+  for (std::size_t k = 0; k < s.inlet_defs.size(); ++k) blocked0[k] = s.inlet_state(static_cast<int>(k)).totals.blocked;
   Sequence& seq = s.sequence;
   // A staged sequence: this run writes on in the file of the scene's previous run. Its first frame
   // replaces that run's last one when they fall on the same time (the scene changed between the
@@ -409,6 +413,14 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step, const ProbeSp
   }
   if (s.progress_line_open) std::fputc('\n', stderr);
   s.progress_line_open = false;
+  const char* unit = s.def.dim == 2 ? "m^2 (per metre)" : "m^3";
+  for (std::size_t k = 0; k < blocked0.size() && s.progress_warnings; ++k) {
+    const InletTotals& t = s.inlet_state(static_cast<int>(k)).totals;
+    if (t.blocked > blocked0[k])
+      std::fprintf(stderr, "note: inlet '%s': its exit was blocked by fluid in front of it for %.3g s of this run "
+                   "(it owed a whole layer or more after those steps; at most %.3g %s); it owes %.3g %s now\n",
+                   s.inlet_defs[k].name.c_str(), t.blocked - blocked0[k], t.owed_max, unit, t.owed, unit);
+  }
   if (d.progress) {
     char removed[96] = "";
     if (rep.removed > 0) std::snprintf(removed, sizeof removed, ", %ld particles went over the top", rep.removed);

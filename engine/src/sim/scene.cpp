@@ -128,6 +128,8 @@ int Scene::add_rebar_restraint(const RebarRestraintDef& r) {
   impl_->check_not_initialized("rebars");
   rheology::validate(r.law, "restraint");
   if (r.bars.empty()) throw ConfigError("restraint: no bars given");
+  if (r.wall < -1 || r.wall >= static_cast<int>(impl_->walls.size()))
+    throw ConfigError(expected("restraint.wall", "an existing wall id or -1", r.wall));
   for (const auto& b : r.bars) {
     check_positive("restraint: bar radius", b.radius);
     if (!b.a.allFinite() || !b.b.allFinite() || (b.b - b.a).norm() == 0)

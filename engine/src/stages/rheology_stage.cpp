@@ -74,15 +74,18 @@ double distance_to_segment(const Vec3& x, const Vec3& a, const Vec3& b) {
 
 // The shear strain counts from the moment the particle enters the interval of a bar set and is
 // reset when it leaves; the stress acts only inside. With several sets the first that holds the
-// particle applies.
+// particle applies. The restraint of bars whose wall has been taken away (remove_wall) no longer
+// acts: the bars are gone.
 double Scene::Impl::restraint_stress(std::size_t i, double dt) {
   const Vec3& x = p.position[i];
-  for (const auto& r : restraints)
+  for (const auto& r : restraints) {
+    if (r.wall >= 0 && walls[r.wall].removed) continue;
     for (const auto& bar : r.bars)
       if (distance_to_segment(x, bar.a, bar.b) < r.reach) {
         p.restraint_strain[i] += p.shear_rate[i] * dt;
         return rheology::restraint_stress(r.law, p.restraint_strain[i]);
       }
+  }
   p.restraint_strain[i] = 0;
   return 0;
 }

@@ -162,6 +162,70 @@ TEST_CASE("an inlet pours rate x time within one layer of particles, on the latt
   }
 }
 
+TEST_CASE("a rectangular exit whose ends fall on lattice points pours its own width, not a point more") {
+  auto s = tank(20, 30);
+  InletDef in = hose(0.006);
+  in.shape = InletShape::rectangle;
+  in.width = 0.06;                        // 6 l0
+  in.position = Vec3(0.105, 0.22, 0);     // ends at 0.075 and 0.135, both lattice points
+  s->add_inlet(in);
+  s->run(quiet(0.3));
+  const InletTotals t = s->inlet_totals(0);
+  REQUIRE(t.particles > 12);
+  CHECK(t.particles % 6 == 0);  // whole layers of 6 (both ends in: layers of 7)
+  CHECK(t.asked - t.poured < 6 * l0 * l0);
+  double lo = 1, hi = 0;
+  for (std::size_t i = 0; i < s->particles().size(); ++i)
+    if (s->particles().kind[i] == ParticleKind::fluid && s->particles().position[i].y() > 0.2) {
+      lo = std::min(lo, s->particles().position[i].x());
+      hi = std::max(hi, s->particles().position[i].x());
+    }
+  // [0.075, 0.135): the point at 0.135 is not the exit's (the stream under it may spread a little)
+  CHECK(lo > 0.075 - 0.002);
+  CHECK(lo < 0.075 + 0.002);
+  CHECK(hi > 0.125 - 0.002);
+  CHECK(hi < 0.125 + 0.002);
+}
+
+TEST_CASE("a nozzle above a rising pool keeps its rate, and an exit under the concrete is reported blocked") {
+  // A 6 l0 exit 0.25 m up in a tank 0.12 m wide: the pool rises at rate / width, 0.17 m/s.
+  auto s = tank(12, 40);
+  InletDef in = hose(0.02);
+  in.shape = InletShape::rectangle;
+  in.width = 0.06;
+  in.position = Vec3(0.06, 0.25, 0);
+  in.speed = 1.0;
+  s->add_inlet(in);
+  const double layer = 6 * l0 * l0, width = 0.12;
+  double behind = 0;  // the most owed after a step while the pool was below the exit
+  long steps_below = 0;
+  // Until the pool (poured / width, the concrete that fell) is 3 l0 below the exit: never a layer behind.
+  s->run(quiet(3.0), [&](const StepReport&) {
+    const InletTotals t = s->inlet_totals(0);
+    behind = std::max(behind, t.owed);
+    ++steps_below;
+    return t.poured / width < 0.25 - 3 * l0;
+  });
+  const InletTotals a = s->inlet_totals(0);
+  CHECK(a.poured / width >= 0.25 - 3 * l0);
+  CHECK(steps_below > 300);
+  CHECK(behind < layer);
+  CHECK(a.blocked == 0);
+  CHECK(a.owed_max < layer);
+  CHECK(a.asked - a.poured < layer);
+  double top = 0;  // the pool really stands under the exit: the highest particle below the stream
+  for (std::size_t i = 0; i < s->particles().size(); ++i)
+    if (s->particles().kind[i] == ParticleKind::fluid && std::abs(s->particles().position[i].x() - 0.06) > 0.04)
+      top = std::max(top, s->particles().position[i].y());
+  CHECK(top > 0.25 - 6 * l0);
+  // Pouring on until the concrete stands 5 l0 over the exit: it falls behind, and says so.
+  s->run(quiet(s->time() + 0.8));
+  const InletTotals b = s->inlet_totals(0);
+  CHECK(b.blocked > 0);
+  CHECK(b.owed_max >= layer);
+  CHECK(b.poured + b.owed == doctest::Approx(b.asked).epsilon(1e-9));  // late, not lost
+}
+
 TEST_CASE("an inlet whose rate and position are functions of time pours what the rate integrates to") {
   auto s = tank(40, 30);
   InletDef in = hose(0);

@@ -65,6 +65,11 @@ struct InletTotals {
   double asked = 0;     // rate x time summed
   double t_first = -1;  // s, first emission (-1: none yet)
   double t_last = -1;   // s, last emission
+  // A blocked exit (fluid in front of it): the time it ended a step owing a whole layer or more
+  // (a free exit pays every whole layer owed at once), and the most it owed (m^3). The pour is not
+  // reduced, the owed volume is poured when the exit is free again, but it comes late.
+  double blocked = 0;   // s
+  double owed_max = 0;  // m^3 (m^2 in 2D)
 };
 struct OutletTotals {
   double volume = 0;

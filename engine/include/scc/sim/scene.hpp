@@ -122,6 +122,8 @@ struct RebarRestraintDef {
   rheology::RebarRestraint law;  // a, b (Pa), gamma_f (-)
   double reach = 0;              // m, > radius: distance from a bar axis within which the restraint acts
   std::vector<RebarAxis> bars;
+  int wall = -1;                 // the wall of these bars (-1: none): once it is taken away
+                                 // (Scene::remove_wall) the restraint no longer acts
 };
 
 // Scripted motion of a wall: displacement from its initial position as a function of time.
