@@ -122,7 +122,8 @@ end
 print(string.format("poured %.1f L, in place %.1f L, went over the top %d particles", c.poured * 1000, c.in_place * 1000,
                     r1.removed + r2.removed))
 local h = c.inlets.hose
-print(string.format("hose: asked %.1f L, poured %.1f L, owed %.2f L when it stopped", h.asked * 1000, h.poured * 1000, h.owed * 1000))
+print(string.format("hose: asked %.1f L, poured %.1f L, owed %.2f L when it stopped; its exit was blocked for %.2f s "
+                    .. "(owed at most %.2f L)", h.asked * 1000, h.poured * 1000, h.owed * 1000, h.blocked, h.owed_max * 1000))
 print(string.format("unfilled at the end: %.2f L (%.2f %% of the form; lattice points with no concrete within 0.75 l0)",
                     whole:unfilled(scene) * 1000, 100 * (1 - whole:filled(scene))))
 print("sequence written to " .. tostring(r2.output) .. " (stages filling, settling)")
