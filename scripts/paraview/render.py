@@ -280,6 +280,10 @@ def main():
         wd.AmbientColor = wd.DiffuseColor = [0.62, 0.62, 0.62]
         wd.Opacity = o["wall_opacity"] if o["wall_opacity"] is not None else (0.35 if o["walls"] == "cutaway" else 0.15)
 
+    # The view starts at the first frame drawn, not at the run's t = 0: a cast may have no fluid
+    # then (nothing poured yet), and an empty Threshold has no arrays to colour by.
+    view.ViewTime = times[0]
+    fluid.UpdatePipeline(times[0])
     fd = Show(fluid, view)
     fd.SetRepresentationType("Point Gaussian")
     fd.ShaderPreset = "Sphere"
