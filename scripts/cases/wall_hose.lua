@@ -3,7 +3,8 @@
 -- the top by a hose that moves along the wall at `hose_speed` and pours `rate` until the form's
 -- volume is in, then the concrete settles. SPMP, concrete No. 1 (Table 4: VGM, wall slip, rebar
 -- restraint). Two stages in one HDF5 sequence: "filling", "settling".
---   sccflow scripts/cases/wall_hose.lua --threads 1                 (25 mm particles: minutes)
+--   sccflow scripts/cases/wall_hose.lua --threads 1   (25 mm particles: about 25-30 min of wall time,
+--                                                     results in docs/casting.md)
 --   sccflow scripts/cases/wall_hose.lua --set spacing=0.0125 --set rate=10
 -- Prints the filling time (when the form's volume had been poured, and when 99 % of the form's
 -- lattice points held concrete), the fill level along the wall over time and the unfilled volume at the end.
