@@ -19,6 +19,11 @@ local hose_speed = scc.param("hose_speed", 0.25)  -- m/s along the wall
 -- apart; at plug speed the stiff pre-yield concrete hangs from the exit as one rod and blocks it
 local exit_speed = scc.param("exit_speed", 2.0)
 local settle = scc.param("settle", 2)           -- s after the hose stops
+-- m: the hose end is kept `lift` above the mean level of the concrete in place (its volume over
+-- the form's, times H), and at least 0.1 m above the form, as a hose is raised while the form fills:
+-- with the end fixed 0.1 m above the form (`--set lift=0`) the stiff concrete stood in a column up
+-- to the exit from t = 9.8 s and the last 30 L came at 3.6 L/s (docs/casting.md)
+local lift = scc.param("lift", 0.35)
 local bar_d = scc.param("bar_diameter", 0.012)  -- m
 local cover = scc.param("cover", 0.030)         -- m, form face to bar surface
 local bar_step = scc.param("bar_spacing", 0.2)  -- m, between bars of a face (both directions)
@@ -61,7 +66,7 @@ local region = g.box{ min = { 0, 0, 0 }, max = { L, T, H } }
 local whole = casting.region(scene, region, { formwork = form, bars = bars, name = "form" })
 local q = rate * 1e-3
 local t_fill = whole.volume / q
--- The hose end 0.1 m above the form, across the middle of its thickness, moving to and fro
+-- The hose end 0.1 m above the form (or `lift` above the concrete), across the middle of its thickness, moving to and fro
 -- between 0.1 m from either end; a 0.1 m x 0.05 m exit (8 lattice points at 25 mm) pouring
 -- straight down between the bars: the top horizontal bars' axes are 0.104 m apart, and the
 -- exit's two rows of particles pass them 1.6 l0 from their axes (a row more would land on them).
@@ -73,7 +78,11 @@ local function hose_x(t)
 end
 scene:inlet{ name = "hose", material = "concrete", shape = "rectangle", width = 0.1, depth = scc.param("hose_depth", 0.05),
              direction = { 0, 0, -1 }, rate = rate, unit = "L/s", speed = exit_speed,
-             position = function(t) return hose_x(t), T / 2, H + 0.1 end }
+             position = function(t)
+               local z = H + 0.1
+               if lift > 0 then z = math.max(z, scene:casting().in_place / whole.volume * H + lift) end
+               return hose_x(t), T / 2, z
+             end }
 print(string.format("wall %.1f x %.1f x %.1f m, %d bars of %.0f mm (cover %.0f mm); %.0f mm particles; %.1f L to pour at %g L/s: %.1f s",
                     L, T, H, #bars, bar_d * 1000, cover * 1000, l0 * 1000, whole.volume * 1000, rate, t_fill))
 
