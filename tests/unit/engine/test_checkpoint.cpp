@@ -20,6 +20,7 @@
 
 #include "scc/core/error.hpp"
 #include "scc/sim/scene.hpp"
+#include "tank.hpp"
 
 using namespace scc;
 namespace fs = std::filesystem;
@@ -37,16 +38,7 @@ std::unique_ptr<Scene> dam_scene(int threads = 2) {
   d.threads = threads;
   d.dt_max = 0.002;
   auto s = std::make_unique<Scene>(d);
-  BoundaryParticles w;
-  const int wx = 40, wy = 25;
-  for (int i = -3; i < wx + 3; ++i)
-    for (int j = -3; j < wy; ++j) {
-      if (i >= 0 && i < wx && j >= 0) continue;
-      w.position.emplace_back((i + 0.5) * l0, (j + 0.5) * l0, 0.0);
-      w.normal.push_back(Vec3(i < 0 ? 1.0 : (i >= wx ? -1.0 : 0.0), j < 0 ? 1.0 : 0.0, 0.0).normalized());
-      const int dx = i < 0 ? -i : (i >= wx ? i - wx + 1 : 0), dy = j < 0 ? -j : 0;
-      w.layer.push_back(static_cast<std::int8_t>(std::max(dx, dy)));
-    }
+  const BoundaryParticles w = test::open_tank_walls(40, 25, l0);
   WallDef wd;
   wd.name = "tank";
   s->add_wall(wd, w);

@@ -8,6 +8,7 @@
 
 #include "scc/core/error.hpp"
 #include "scc/sim/scene.hpp"
+#include "tank.hpp"
 
 using namespace scc;
 
@@ -20,17 +21,7 @@ struct Tank {
 };
 Tank make_tank(int nx, int ny, int wx, int wy, double l0) {
   Tank t;
-  for (int i = -3; i < wx + 3; ++i)
-    for (int j = -3; j < wy; ++j) {
-      const bool inside = i >= 0 && i < wx && j >= 0;
-      if (inside) continue;
-      const int dx = i < 0 ? -i : (i >= wx ? i - wx + 1 : 0);
-      const int dy = j < 0 ? -j : 0;
-      t.walls.position.emplace_back((i + 0.5) * l0, (j + 0.5) * l0, 0.0);
-      Vec3 n(i < 0 ? 1.0 : (i >= wx ? -1.0 : 0.0), j < 0 ? 1.0 : 0.0, 0.0);
-      t.walls.normal.push_back(n.normalized());
-      t.walls.layer.push_back(static_cast<std::int8_t>(std::max(dx, dy)));
-    }
+  t.walls = test::open_tank_walls(wx, wy, l0);
   for (int i = 0; i < nx; ++i)
     for (int j = 0; j < ny; ++j) t.fluid.emplace_back((i + 0.5) * l0, (j + 0.5) * l0, 0.0);
   return t;
