@@ -252,6 +252,27 @@ struct Scene::Impl : State {
     return 1.0 + dj / std::max(hi, 0.25 * def.spacing);
   }
   double bar_beta(std::size_t i, std::size_t j) const;
+  // A boundary particle acts through its face only. A fluid particle and a boundary particle are
+  // occluded unless the fluid lies in front of the boundary particle's face, (x_f - x_w) . n_w >
+  // l0/4 (fluid touching a wall sits about l0 in front of its first layer, the guards keep it
+  // 0.8 l0 off; a particle without a normal faces every way); two boundary particles are
+  // occluded when one lies more than l0/2 behind the other's face (the particles of one face
+  // stay coupled). rij =
+  // x_j - x_i. What this cuts: the far face of a thin wall (the L-box gate: 3 layers, both faces
+  // wall particles, 2 l0 apart), the floor under it and the gate's bottom edge beside the fluid.
+  // Without it the PPE coupled the fluid to the pressure behind the wall, p = 0 on a dry face
+  // (docs/method.md, step 8, "No pressure through walls").
+  bool occluded(std::size_t i, std::size_t j, const Vec3& rij) const {
+    const bool wi = p.kind[i] != ParticleKind::fluid, wj = p.kind[j] != ParticleKind::fluid;
+    if (wi && wj) {
+      const double h = 0.5 * def.spacing;
+      return rij.dot(p.normal[j]) > h || -rij.dot(p.normal[i]) > h;
+    }
+    const double front = 0.25 * def.spacing;
+    if (wj) return p.normal[j].squaredNorm() > 0 && -rij.dot(p.normal[j]) <= front;  // i not in front of j
+    if (wi) return p.normal[i].squaredNorm() > 0 && rij.dot(p.normal[i]) <= front;   // j not in front of i
+    return false;
+  }
   // Checkpoints (sim/checkpoint.cpp): the State written to / read from an HDF5 file.
   void write_checkpoint(const std::string& path) const;
   void read_checkpoint(const std::string& path);

@@ -17,9 +17,11 @@ using stages::is_boundary;
 
 // Number density at the predicted positions and the free-surface flags: n* < beta n0 and fewer
 // than surface_count * N0 neighbours (the second test keeps interior particles with a momentary
-// low density from losing their pressure). Wall particles with no fluid within re_laplacian take
-// no part in the PPE (flagged as surface). Bars met through their geometry add their hole's share
-// to n* and the count (stages/bars.cpp) in place of their particles'.
+// low density from losing their pressure). Wall particles with no fluid in front of them within
+// re_laplacian (occluded pairs do not count) are dry: out of the PPE, and met there as no-flux
+// neighbours, not as p = 0 ones (surface = 2). Bars met
+// through their geometry add their hole's share to n* and the count (stages/bars.cpp) in place
+// of their particles'.
 void Scene::Impl::free_surface() {
   const double re = def.re_density * def.spacing;
   const double re_l = def.re_laplacian * def.spacing;
@@ -43,18 +45,23 @@ void Scene::Impl::free_surface() {
       const double d = domain.delta(p.r_star[i], p.r_star[j]).norm();
       const double w = weight(d, re);
       if (w > 0) { nd += w; ++cnt; }
-      if (!fluid_near && p.kind[j] == ParticleKind::fluid && d < re_l) fluid_near = true;
+      if (!fluid_near && p.kind[j] == ParticleKind::fluid && d < re_l &&
+          !occluded(i, j, domain.delta(p.r_star[i], p.r_star[j])))
+        fluid_near = true;
     }
     if (!bar_refs.empty() && p.kind[i] == ParticleKind::fluid) add_bar_density(p.r_star[i], nd, cnt);
     p.number_density[i] = nd;
-    p.surface[i] = !fluid_near || (nd < beta * n0 && cnt < cmin);
+    // 1: free surface (p = 0); 2: a dry wall particle, out of the PPE and a no-flux neighbour.
+    p.surface[i] = !fluid_near ? 2 : (nd < beta * n0 && cnt < cmin) ? 1 : 0;
   }
 }
 
 // PPE with the mixed source of Tanaka and Masunaga (2010):
 //   (1/rho) lap p - alpha p / dt^2 = (1 - gamma) div u* / dt - gamma (n* - n0) / (n0 dt^2)
 // arithmetic-mean pair density, p = 0 on the free surface, wall particles as unknowns; for a
-// particle with a free-surface neighbour within re_density, n* - n0 is replaced by max(n* - n0, 0).
+// particle with a free-surface neighbour within re_density, n* - n0 is replaced by
+// max(n* - n0, 0). No pressure through walls: occluded pairs are not coupled, and a dry wall
+// particle (surface = 2) is a no-flux neighbour, not a p = 0 one.
 void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
   const double l0 = def.spacing;
   const double re_l = def.re_laplacian * l0;
@@ -120,16 +127,18 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
       if (p.kind[j] == ParticleKind::dummy || bar_particle(j)) continue;
       const double w = weight(d, re_l);
       if (w == 0) continue;
-      const double a = c * w * 2.0 / (p.density[i] + p.density[j]);
-      diag += a;
+      // Occluded pairs (the far face of a thin wall) keep their place in the pattern with a zero.
+      const double a = occluded(i, j, rij) ? 0.0 : c * w * 2.0 / (p.density[i] + p.density[j]);
       if (unknown[j] >= 0) {
+        diag += a;
         if (diag_at < 0 && j > i) diag_at = at++;
         inner[at] = unknown[j];
         val[at] = -a;
         ++at;
-      } else {
+      } else if (a > 0 && p.surface[j] == 1) {
+        diag += a;
         dirichlet = true;  // neighbour on the free surface: p_j = 0
-      }
+      }  // else a dry wall particle: no flux
     }
     if (diag_at < 0) diag_at = at++;
     inner[diag_at] = static_cast<int>(r);

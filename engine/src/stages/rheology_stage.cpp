@@ -32,6 +32,7 @@ void Scene::Impl::compute_rheology(double dt) {
     for (auto j : nbr.near(i)) {
       if (is_boundary(p.kind[j]) && walls[p.wall[j]].def.slip != WallSlip::no_slip) continue;
       const Vec3 r = domain.delta(p.position[i], p.position[j]);
+      if (is_boundary(p.kind[j]) && occluded(i, j, r)) continue;  // the far face of a thin wall
       const double d2 = r.squaredNorm();
       const double w = weight(std::sqrt(d2), re);
       if (w == 0) continue;

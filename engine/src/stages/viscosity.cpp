@@ -18,7 +18,8 @@ using stages::is_boundary;
 
 // (rho_i/dt)(u*_i - u_i) - [div(eta grad u*)]_i = rho_i (g + f) + slip forces; one matrix, three
 // right-hand sides. Pair viscosity by the two-phase rule (harmonic mean between free particles);
-// boundary neighbours of no-slip walls carry the wall velocity into the right-hand side;
+// boundary neighbours of no-slip walls carry the wall velocity into the right-hand side (not
+// through a wall: occluded pairs, the far face of a thin wall, are left out);
 // free-slip and Murata walls stay out of the Laplacian, a Murata wall acting through its slip
 // stress (Eq. 18) on the first fluid row instead. No-slip bars act through the bar term of their
 // geometry (scc/mps/bar.hpp), not through their particles.
@@ -103,7 +104,7 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
         val[at] = -a;
         ++at;
       } else if (w > 0 && is_boundary(p.kind[j]) && walls[p.wall[j]].def.slip == WallSlip::no_slip &&
-                 !bar_particle(j)) {
+                 !bar_particle(j) && !occluded(i, j, domain.delta(p.position[i], p.position[j]))) {
         const double a = c * eta_i * w * noslip_beta(i, j, domain.delta(p.position[i], p.position[j]));
         diag += a;
         rhs += a * p.velocity[j];
