@@ -15,6 +15,7 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
                           std::span<const std::uint8_t> target, double radius, const Domain& domain,
                           std::span<const std::uint8_t> second, double near_radius) {
   const std::size_t n = pos.size();
+  ++generation_;
   count_.assign(n, 0);
   start_.assign(n, 0);
   pairs_ = 0;
@@ -179,6 +180,7 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
 
 void NeighbourList::drop_targets(std::span<const std::uint8_t> drop) {
   const std::size_t n = count_.size();
+  ++generation_;
   pairs_ = 0;
   for (std::size_t i = 0; i < n; ++i) {
     std::int32_t* list = buf_[i / chunk_].data() + start_[i];

@@ -186,6 +186,7 @@ struct Scene::Impl : State {
   // One set of system buffers serves the viscous step and the PPE in turn (they are never alive at
   // once): the larger of the two matrices, about 1.5 kB per fluid particle in 3D, held once.
   LinearSystem system;
+  RowCaps caps;                         // room per row of either system (row_caps)
   std::vector<std::int32_t> escaped;    // fluid that went over the top of the formwork this step
 
   void check_not_initialized(const char* what) const;
@@ -263,7 +264,11 @@ struct Scene::Impl : State {
   // Rebuilds the lists if needed (step_motion: the expected motion within the step, m); true if it did.
   bool update_neighbours(double step_motion);
   void build_lists(const std::vector<Vec3>& at);  // the lists of the active particles at `at`
-  void begin_system(LinearSystem& sys, const std::vector<Vec3>& pos, double re, int rhs) const;
+  // One-pass CSR assembly (stages/assembly.cpp): room per row from the caps, then the runs of
+  // rows moved together.
+  const RowCaps& row_caps();
+  void begin_rows(LinearSystem& sys, const std::vector<std::int32_t>& cap, int rhs) const;
+  void end_rows(LinearSystem& sys) const;
   double choose_dt();  // also sets max_speed_start
   void compute_rheology(double dt);
   double restraint_stress(std::size_t i, double dt);  // Eq. 17 term; advances restraint_strain

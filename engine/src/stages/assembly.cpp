@@ -1,5 +1,9 @@
 // CSR assembly shared by the implicit viscosity and the PPE.
+#include <omp.h>
+
 #include <algorithm>
+#include <cstring>
+#include <limits>
 
 #include "scc/core/error.hpp"
 #include "scc/mps/kernel.hpp"
@@ -9,32 +13,75 @@
 
 namespace scc {
 
-using mps::weight;
-using stages::is_boundary;
+const RowCaps& Scene::Impl::row_caps() {
+  const std::size_t n = p.size();
+  if (caps.generation == nbr.generation() && caps.size == n) return caps;
+  caps.fluid.assign(n, 0);
+  caps.ppe.assign(n, 0);
+  const long nl = static_cast<long>(n);
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < nl; ++i) {
+    std::int32_t f = 0, q = 0;
+    for (auto j : nbr.of(i)) {
+      f += p.kind[j] == ParticleKind::fluid;
+      q += p.kind[j] != ParticleKind::dummy && !bar_particle(j);
+    }
+    caps.fluid[i] = f;
+    caps.ppe[i] = q;
+  }
+  caps.generation = nbr.generation();
+  caps.size = n;
+  return caps;
+}
 
-
-// Sizes sys.A for the unknowns sys.rows and fills its row offsets: the diagonal plus one entry per
-// unknown neighbour within re (weight > 0) at positions pos. The matrix's arrays keep their
-// capacity from step to step (a fresh 50 MB allocation per step cost a page fault per 4 kB).
-void Scene::Impl::begin_system(LinearSystem& sys, const std::vector<Vec3>& pos, double re, int rhs) const {
+// Sizes sys.A for the unknowns sys.rows with room for cap[i] + 1 entries in the row of particle
+// i, and cuts the rows into one run per thread. The matrix's arrays keep their capacity from step
+// to step (a fresh 50 MB allocation per step cost a page fault per 4 kB).
+void Scene::Impl::begin_rows(LinearSystem& sys, const std::vector<std::int32_t>& cap, int rhs) const {
   const long m = static_cast<long>(sys.rows.size());
   sys.A.resize(static_cast<int>(m), static_cast<int>(m));
-  int* outer = sys.A.outerIndexPtr();
-  outer[0] = 0;
-#pragma omp parallel for schedule(static)
-  for (long r = 0; r < m; ++r) {
-    const auto i = sys.rows[r];
-    int cnt = 1;
-    for (auto j : nbr.of(i))
-      if (unknown[j] >= 0 && weight(domain.delta(pos[i], pos[j]).norm(), re) > 0) ++cnt;
-    outer[r + 1] = cnt;
+  const int chunks = std::max(1, static_cast<int>(std::min<long>(omp_get_max_threads(), m)));
+  sys.chunks = chunks;
+  sys.chunk_row.resize(chunks + 1);
+  sys.chunk_base.resize(chunks + 1);
+  sys.chunk_end.resize(chunks);
+  long room = 0;
+  for (int c = 0; c < chunks; ++c) {
+    const long r0 = m * c / chunks, r1 = m * (c + 1) / chunks;
+    sys.chunk_row[c] = r0;
+    sys.chunk_base[c] = static_cast<int>(room);
+    for (long r = r0; r < r1; ++r) room += cap[sys.rows[r]] + 1;
   }
-  for (long r = 0; r < m; ++r) outer[r + 1] += outer[r];
-  sys.A.data().resize(outer[m], 0.25);  // a quarter more room: no reallocation as the pattern grows
+  sys.chunk_row[chunks] = m;
+  sys.chunk_base[chunks] = static_cast<int>(room);
+  if (room > std::numeric_limits<int>::max())
+    throw NumericalError("assembly: more than 2^31 matrix entries");
+  sys.A.data().resize(room, 0.1);  // a tenth more room: no reallocation as the lists grow a little
   if (sys.B.rows() != m || sys.B.cols() != rhs) {
     sys.B.resize(m, rhs);
     sys.X.resize(m, rhs);
   }
+}
+
+// Moves the runs of rows together (in order: each run moves down, to the end of the one before)
+// and sets the matrix's size to its entries.
+void Scene::Impl::end_rows(LinearSystem& sys) const {
+  const long m = static_cast<long>(sys.rows.size());
+  int* outer = sys.A.outerIndexPtr();
+  int* inner = sys.A.innerIndexPtr();
+  double* val = sys.A.valuePtr();
+  int end = sys.chunks > 0 ? sys.chunk_end[0] : 0;
+  for (int c = 1; c < sys.chunks; ++c) {
+    const int from = sys.chunk_base[c], count = sys.chunk_end[c] - from, shift = from - end;
+    if (shift > 0) {
+      std::memmove(inner + end, inner + from, sizeof(int) * static_cast<std::size_t>(count));
+      std::memmove(val + end, val + from, sizeof(double) * static_cast<std::size_t>(count));
+      for (long r = sys.chunk_row[c]; r < sys.chunk_row[c + 1]; ++r) outer[r] -= shift;
+    }
+    end += count;
+  }
+  outer[m] = end;
+  sys.A.data().resize(end);  // no reallocation: smaller than the room
 }
 
 }  // namespace scc

@@ -1,6 +1,8 @@
 // Stage: free surface and the implicit PPE. Reads r_star, u_star, the predictor's gradient and
 // the old pressure (initial guess); writes number_density and surface (derived) and pressure
 // (state).
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -89,61 +91,66 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
     return p.u_star[j];
   };
   LinearSystem& sys = system;
-  begin_system(sys, p.r_star, re_l, 1);
-  const int* outer = sys.A.outerIndexPtr();
+  begin_rows(sys, row_caps().ppe, 1);
+  int* outer = sys.A.outerIndexPtr();
   int* inner = sys.A.innerIndexPtr();
   double* val = sys.A.valuePtr();
   Eigen::MatrixXd& B = sys.B;
   Eigen::MatrixXd& X = sys.X;
   bool dirichlet = false;
   const double alpha = def.compressibility / (dt * dt);
-#pragma omp parallel for schedule(static) reduction(|| : dirichlet)
-  for (long r = 0; r < m; ++r) {
-    const auto i = rows[r];
-    double diag = alpha;
-    double div = 0;
-    bool near_surface = false;
-    int at = outer[r];
-    int diag_at = -1;
-    for (auto j : nbr.of(i)) {
-      if (!p.active[j]) continue;
-      const Vec3 rij = domain.delta(p.r_star[i], p.r_star[j]);
-      const double d = rij.norm();
-      const double wd = weight(d, re_d);
-      if (wd > 0) {
-        div += (vel(j) - vel(i)).dot(rij) * wd / (d * d);
-        near_surface = near_surface || (p.surface[j] && p.kind[j] == ParticleKind::fluid);
+#pragma omp parallel reduction(|| : dirichlet)
+  for (int chunk = omp_get_thread_num(); chunk < sys.chunks; chunk += omp_get_num_threads()) {
+    int at = sys.chunk_base[chunk];
+    for (long r = sys.chunk_row[chunk]; r < sys.chunk_row[chunk + 1]; ++r) {
+      const auto i = rows[r];
+      double diag = alpha;
+      double div = 0;
+      bool near_surface = false;
+      outer[r] = at;
+      int diag_at = -1;
+      for (auto j : nbr.of(i)) {
+        if (!p.active[j]) continue;
+        const Vec3 rij = domain.delta(p.r_star[i], p.r_star[j]);
+        const double d = rij.norm();
+        const double wd = weight(d, re_d);
+        if (wd > 0) {
+          div += (vel(j) - vel(i)).dot(rij) * wd / (d * d);
+          near_surface = near_surface || (p.surface[j] && p.kind[j] == ParticleKind::fluid);
+        }
+        // Dummies and the particles of bars met through their geometry are no PPE neighbours: the
+        // bar's surface is impermeable (no pressure coupling through it), its share of the number
+        // density came from free_surface.
+        if (p.kind[j] == ParticleKind::dummy || bar_particle(j)) continue;
+        const double w = weight(d, re_l);
+        if (w == 0) continue;
+        const double a = c * w * 2.0 / (p.density[i] + p.density[j]);
+        diag += a;
+        if (unknown[j] >= 0) {
+          if (diag_at < 0 && j > i) diag_at = at++;
+          inner[at] = unknown[j];
+          val[at] = -a;
+          ++at;
+        } else {
+          dirichlet = true;  // neighbour on the free surface: p_j = 0
+        }
       }
-      // Dummies and the particles of bars met through their geometry are no PPE neighbours: the
-      // bar's surface is impermeable (no pressure coupling through it), its share of the number
-      // density came from free_surface.
-      if (p.kind[j] == ParticleKind::dummy || bar_particle(j)) continue;
-      const double w = weight(d, re_l);
-      if (w == 0) continue;
-      const double a = c * w * 2.0 / (p.density[i] + p.density[j]);
-      diag += a;
-      if (unknown[j] >= 0) {
-        if (diag_at < 0 && j > i) diag_at = at++;
-        inner[at] = unknown[j];
-        val[at] = -a;
-        ++at;
-      } else {
-        dirichlet = true;  // neighbour on the free surface: p_j = 0
-      }
+      if (diag_at < 0) diag_at = at++;
+      inner[diag_at] = static_cast<int>(r);
+      val[diag_at] = diag;
+      div *= gd;
+      // Next to the free surface a low n* is the truncated neighbourhood, not an expansion: there
+      // only compression is corrected (else the term pulls the surface rows outwards for ever,
+      // docs/stability.md "no_flow").
+      double dn = p.number_density[i] - n0;
+      if (near_surface) dn = std::max(dn, 0.0);
+      const double src = (1.0 - gamma) * div / dt - gamma * dn / (n0 * dt * dt);
+      B(r, 0) = -src;
+      X(r, 0) = p.pressure[i];
     }
-    if (diag_at < 0) diag_at = at++;
-    inner[diag_at] = static_cast<int>(r);
-    val[diag_at] = diag;
-    div *= gd;
-    // Next to the free surface a low n* is the truncated neighbourhood, not an expansion: there
-    // only compression is corrected (else the term pulls the surface rows outwards for ever,
-    // docs/stability.md "no_flow").
-    double dn = p.number_density[i] - n0;
-    if (near_surface) dn = std::max(dn, 0.0);
-    const double src = (1.0 - gamma) * div / dt - gamma * dn / (n0 * dt * dt);
-    B(r, 0) = -src;
-    X(r, 0) = p.pressure[i];
+    sys.chunk_end[chunk] = at;
   }
+  end_rows(sys);
   solver::SparseMatrix& A = sys.A;
   if (!dirichlet && alpha == 0) {
     // A closed, completely filled container: the pressure is fixed up to a constant. A tiny

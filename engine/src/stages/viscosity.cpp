@@ -1,6 +1,8 @@
 // Stage: implicit viscosity (I-MPS). Reads position, velocity, viscosity, density, body, the wall
 // poses and last step's pressure (the predictor); writes u_star (scratch) and the predictor's
 // gradient grad_old (scratch).
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -72,69 +74,74 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
   }
 
   LinearSystem& sys = system;
-  begin_system(sys, p.position, re, 3);
-  const int* outer = sys.A.outerIndexPtr();
+  begin_rows(sys, row_caps().fluid, 3);
+  int* outer = sys.A.outerIndexPtr();
   int* inner = sys.A.innerIndexPtr();
   double* val = sys.A.valuePtr();
   Eigen::MatrixXd& B = sys.B;
   Eigen::MatrixXd& X = sys.X;
-#pragma omp parallel for schedule(static)
-  for (long r = 0; r < m; ++r) {
-    const auto i = rows[r];
-    const double eta_i = p.viscosity[i];
-    double diag = p.density[i] / dt;
-    Vec3 rhs = p.density[i] * (p.velocity[i] / dt + accel);
-    if (!grad_old.empty()) rhs -= grad_old[i];
-    int at = outer[r];
-    int diag_at = -1;
-    for (auto j : nbr.of(i)) {
-      const double w = weight(domain.delta(p.position[i], p.position[j]).norm(), re);
-      if (unknown[j] >= 0) {
-        if (w == 0) continue;
-        if (diag_at < 0 && j > i) diag_at = at++;  // keep column indices sorted
-        // Two-phase pair rule (rheology/pair_viscosity.hpp, docs/method.md "Two-phase pairs"):
-        // mortar-mortar and EPs of two different CA take the harmonic mean of their own laws'
-        // viscosities, members of one body rigid_viscosity_factor times it, a mortar particle
-        // next to an EP 2 eta_mortar (a no-slip surface midway).
-        const double eta_ij = rheology::pair_viscosity(eta_i, p.body[i], p.viscosity[j], p.body[j]);
-        const double a = c * eta_ij * w;
-        diag += a;
-        inner[at] = unknown[j];
-        val[at] = -a;
-        ++at;
-      } else if (w > 0 && is_boundary(p.kind[j]) && walls[p.wall[j]].def.slip == WallSlip::no_slip &&
-                 !bar_particle(j)) {
-        const double a = c * eta_i * w * noslip_beta(i, j, domain.delta(p.position[i], p.position[j]));
-        diag += a;
-        rhs += a * p.velocity[j];
+#pragma omp parallel
+  for (int chunk = omp_get_thread_num(); chunk < sys.chunks; chunk += omp_get_num_threads()) {
+    int at = sys.chunk_base[chunk];
+    for (long r = sys.chunk_row[chunk]; r < sys.chunk_row[chunk + 1]; ++r) {
+      const auto i = rows[r];
+      outer[r] = at;
+      const double eta_i = p.viscosity[i];
+      double diag = p.density[i] / dt;
+      Vec3 rhs = p.density[i] * (p.velocity[i] / dt + accel);
+      if (!grad_old.empty()) rhs -= grad_old[i];
+      int diag_at = -1;
+      for (auto j : nbr.of(i)) {
+        const double w = weight(domain.delta(p.position[i], p.position[j]).norm(), re);
+        if (unknown[j] >= 0) {
+          if (w == 0) continue;
+          if (diag_at < 0 && j > i) diag_at = at++;  // keep column indices sorted
+          // Two-phase pair rule (rheology/pair_viscosity.hpp, docs/method.md "Two-phase pairs"):
+          // mortar-mortar and EPs of two different CA take the harmonic mean of their own laws'
+          // viscosities, members of one body rigid_viscosity_factor times it, a mortar particle
+          // next to an EP 2 eta_mortar (a no-slip surface midway).
+          const double eta_ij = rheology::pair_viscosity(eta_i, p.body[i], p.viscosity[j], p.body[j]);
+          const double a = c * eta_ij * w;
+          diag += a;
+          inner[at] = unknown[j];
+          val[at] = -a;
+          ++at;
+        } else if (w > 0 && is_boundary(p.kind[j]) && walls[p.wall[j]].def.slip == WallSlip::no_slip &&
+                   !bar_particle(j)) {
+          const double a = c * eta_i * w * noslip_beta(i, j, domain.delta(p.position[i], p.position[j]));
+          diag += a;
+          rhs += a * p.velocity[j];
+        }
       }
+      if (diag_at < 0) diag_at = at++;
+      // Bars: the bar term from the distance to each axis (stages/bars.cpp) in place of the sum
+      // over the bar's particles, which the loop above left out.
+      if (!bar_kernels.empty()) add_bar_terms(i, diag, rhs);
+      if (any_murata && slip_wall[i] >= 0) {
+        const auto j = slip_wall[i];
+        const WallDef& wd = walls[p.wall[j]].def;
+        const Vec3& nrm = p.normal[j];
+        const Vec3 rel = p.velocity[i] - p.velocity[j];
+        const double v_t = (rel - rel.dot(nrm) * nrm).norm();
+        // Regularised Eq. 18, lagged coefficient, implicit in u*: below v_c it sticks.
+        const double v_c = 1e-4;  // m/s
+        const double k = (wd.slip_viscosity + wd.slip_yield / std::max(v_t, v_c)) / l0;
+        diag += k;
+        const Vec3 uw = p.velocity[j];
+        // The normal component is left free: its share of k carries the velocity the particle gets
+        // without the friction (explicit: old velocity, body force and the predictor's pressure).
+        Vec3 u_free = p.velocity[i] + dt * accel;
+        if (!grad_old.empty()) u_free -= (dt / p.density[i]) * grad_old[i];
+        rhs += k * (uw - uw.dot(nrm) * nrm + u_free.dot(nrm) * nrm);
+      }
+      inner[diag_at] = static_cast<int>(r);
+      val[diag_at] = diag;
+      B.row(r) = rhs.transpose();
+      X.row(r) = p.velocity[i].transpose();
     }
-    if (diag_at < 0) diag_at = at++;
-    // Bars: the bar term from the distance to each axis (stages/bars.cpp) in place of the sum
-    // over the bar's particles, which the loop above left out.
-    if (!bar_kernels.empty()) add_bar_terms(i, diag, rhs);
-    if (any_murata && slip_wall[i] >= 0) {
-      const auto j = slip_wall[i];
-      const WallDef& wd = walls[p.wall[j]].def;
-      const Vec3& nrm = p.normal[j];
-      const Vec3 rel = p.velocity[i] - p.velocity[j];
-      const double v_t = (rel - rel.dot(nrm) * nrm).norm();
-      // Regularised Eq. 18, lagged coefficient, implicit in u*: below v_c it sticks.
-      const double v_c = 1e-4;  // m/s
-      const double k = (wd.slip_viscosity + wd.slip_yield / std::max(v_t, v_c)) / l0;
-      diag += k;
-      const Vec3 uw = p.velocity[j];
-      // The normal component is left free: its share of k carries the velocity the particle gets
-      // without the friction (explicit: old velocity, body force and the predictor's pressure).
-      Vec3 u_free = p.velocity[i] + dt * accel;
-      if (!grad_old.empty()) u_free -= (dt / p.density[i]) * grad_old[i];
-      rhs += k * (uw - uw.dot(nrm) * nrm + u_free.dot(nrm) * nrm);
-    }
-    inner[diag_at] = static_cast<int>(r);
-    val[diag_at] = diag;
-    B.row(r) = rhs.transpose();
-    X.row(r) = p.velocity[i].transpose();
+    sys.chunk_end[chunk] = at;
   }
+  end_rows(sys);
   solver::SparseMatrix& A = sys.A;
   const auto res = viscosity_solver->solve(A, B, X, "viscosity");
   rep.viscosity_iterations = res.iterations;

@@ -37,6 +37,9 @@ class NeighbourList {
   // Drops every entry j with drop[j] != 0 from every list, keeping the order (one pass over the
   // pairs, no search): for particles that left the scene's active set since the build.
   void drop_targets(std::span<const std::uint8_t> drop);
+  // Changes whenever the lists do (build, drop_targets): what is derived from them can be kept
+  // until it changes.
+  std::uint64_t generation() const { return generation_; }
 
  private:
   // cell list scratch
@@ -48,6 +51,7 @@ class NeighbourList {
   std::vector<std::vector<std::int32_t>> near_buf_;  // the near sub-lists, laid out as buf_; empty: none
   std::vector<std::int64_t> near_count_, near_start_;
   std::size_t chunk_ = 1, pairs_ = 0;
+  std::uint64_t generation_ = 0;
 };
 
 }  // namespace scc::mps
