@@ -183,6 +183,8 @@ struct Scene::Impl : State {
   std::vector<std::int32_t> unknown;  // particle -> unknown index, -1 if none
   std::vector<std::int32_t> slip_wall;  // fluid particle -> nearest murata wall particle, -1 if none
   std::vector<Vec3> grad_old;           // pressure predictor: grad p^n at r^n (empty: plain scheme)
+  std::vector<Vec3> guard_du;           // collision guard: velocity change per particle
+  std::vector<Vec3> ppe_velocity;       // PPE: the velocity whose divergence is taken, per particle
   // One set of system buffers serves the viscous step and the PPE in turn (they are never alive at
   // once): the larger of the two matrices, about 1.5 kB per fluid particle in 3D, held once.
   LinearSystem system;

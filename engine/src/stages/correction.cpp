@@ -2,6 +2,8 @@
 // velocity and position (state).
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "scc/core/error.hpp"
 #include "scc/mps/kernel.hpp"
@@ -33,12 +35,17 @@ Vec3 Scene::Impl::pressure_gradient(std::size_t i, const std::vector<Vec3>& pos,
   mps::MomentMatrix m;
   Vec3 b = Vec3::Zero(), s = Vec3::Zero();
   double pmin = pr[i];
+  // The pairs that count (r_ij and p_j), for the anti-clustering term's second look at them: it
+  // had computed every distance and weight of the near list once more.
+  static thread_local std::vector<std::pair<Vec3, double>> taken;
+  taken.clear();
   for (auto j : nbr.near(i)) {
     if (!take(j)) continue;
     const Vec3 r = domain.delta(pos[i], pos[j]);
     const double d2 = r.squaredNorm();
     const double w = weight(std::sqrt(d2), re);
     if (w == 0) continue;
+    if (repulsive) taken.emplace_back(r, pr[j]);
     near_surface = near_surface || (p.kind[j] == ParticleKind::fluid && p.surface[j]);
     m.add(r, w / d2);
     b += (w / d2) * (pr[j] - pr[i]) * r;
@@ -51,11 +58,7 @@ Vec3 Scene::Impl::pressure_gradient(std::size_t i, const std::vector<Vec3>& pos,
     if (def.dim == 2) G.z() = 0;
     if (!repulsive) return G;
     double q = 0;
-    for (auto j : nbr.near(i)) {
-      if (!take(j)) continue;
-      const Vec3 r = domain.delta(pos[i], pos[j]);
-      if (weight(r.norm(), re) > 0) q = std::min(q, pr[j] - pr[i] - G.dot(r));
-    }
+    for (const auto& [r, pj] : taken) q = std::min(q, pj - pr[i] - G.dot(r));
     Vec3 g = G - q * c * s;
     if (def.dim == 2) g.z() = 0;
     return g;

@@ -27,12 +27,20 @@ int Scene::Impl::collision_guard(double dt, std::vector<Vec3>& pos, std::vector<
   const double e = def.collision_restitution;
   const double share_of_step = guard_fraction(dt);
   const long n = static_cast<long>(p.size());
-  std::vector<Vec3> du(p.size(), Vec3::Zero());
+  std::vector<Vec3>& du = guard_du;
+  du.assign(p.size(), Vec3::Zero());
+  // The guard reaches dc, or collision_distance times a wall's contact distance: within the near
+  // sub-lists' reach (max(re_density, 1.5) l0) their pairs are all the pairs that can act, a third
+  // of the full lists in 3D.
+  double reach = dc;
+  for (const auto& w : walls)
+    if (w.def.contact > 0) reach = std::max(reach, def.collision_distance * w.def.contact);
+  const bool near = reach <= std::max(def.re_density, 1.5) * def.spacing;
   int count = 0;
 #pragma omp parallel for schedule(static) reduction(+ : count)
   for (long i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
-    for (auto j : nbr.of(i)) {
+    for (auto j : near ? nbr.near(i) : nbr.of(i)) {
       const Vec3 r = domain.delta(pos[i], pos[j]);
       const double d = r.norm();
       double dcj = dc;

@@ -38,15 +38,21 @@ void Scene::Impl::free_surface() {
     }
     double nd = 0, cnt = 0;
     bool fluid_near = p.kind[i] == ParticleKind::fluid;
-    // A fluid particle needs only the pairs within re_density; a wall particle looks for fluid
-    // within re_laplacian.
-    for (auto j : fluid_near ? nbr.near(i) : nbr.of(i)) {
+    // The number density needs only the pairs within re_density; a wall particle also looks for
+    // fluid within re_laplacian, in the full list if not among them (up to the first it finds).
+    for (auto j : nbr.near(i)) {
       if (bar_particle(j)) continue;  // the bar's share comes from its geometry (below)
       const double d = domain.delta(p.r_star[i], p.r_star[j]).norm();
       const double w = weight(d, re);
       if (w > 0) { nd += w; ++cnt; }
       if (!fluid_near && p.kind[j] == ParticleKind::fluid && d < re_l) fluid_near = true;
     }
+    if (!fluid_near)
+      for (auto j : nbr.of(i))
+        if (p.kind[j] == ParticleKind::fluid && domain.delta(p.r_star[i], p.r_star[j]).norm() < re_l) {
+          fluid_near = true;
+          break;
+        }
     if (!bar_refs.empty() && p.kind[i] == ParticleKind::fluid) add_bar_density(p.r_star[i], nd, cnt);
     p.number_density[i] = nd;
     p.surface[i] = !fluid_near || (nd < beta * n0 && cnt < cmin);
@@ -85,11 +91,15 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
   // With the pressure predictor the divergence is taken of u* + (dt/rho) grad p^n, the velocity
   // without any pressure: the PPE stays memoryless (solves for the whole p^{n+1}).
   const bool predictor = !grad_old.empty();
-  auto vel = [&](std::int32_t j) -> Vec3 {
-    if (p.kind[j] != ParticleKind::fluid) return p.velocity[j];
-    if (predictor) return p.u_star[j] + (dt / p.density[j]) * grad_old[j];
-    return p.u_star[j];
-  };
+  // Once per particle, not once per pair and side.
+  std::vector<Vec3>& vel = ppe_velocity;
+  vel.resize(n);
+#pragma omp parallel for schedule(static)
+  for (long j = 0; j < static_cast<long>(n); ++j) {
+    if (p.kind[j] != ParticleKind::fluid) vel[j] = p.velocity[j];
+    else if (predictor) vel[j] = p.u_star[j] + (dt / p.density[j]) * grad_old[j];
+    else vel[j] = p.u_star[j];
+  }
   LinearSystem& sys = system;
   begin_rows(sys, row_caps().ppe, 1);
   int* outer = sys.A.outerIndexPtr();
@@ -115,7 +125,7 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
         const double d = rij.norm();
         const double wd = weight(d, re_d);
         if (wd > 0) {
-          div += (vel(j) - vel(i)).dot(rij) * wd / (d * d);
+          div += (vel[j] - vel[i]).dot(rij) * wd / (d * d);
           near_surface = near_surface || (p.surface[j] && p.kind[j] == ParticleKind::fluid);
         }
         // Dummies and the particles of bars met through their geometry are no PPE neighbours: the
