@@ -74,7 +74,7 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
   }
 
   const double r2 = radius * radius;
-  // Visit the 27 (or fewer) cells around particle i; f(j) for each target j within radius.
+  // Visit the 125 (or fewer) cells around particle i; f(j, |r_ij|^2) for each target j within radius.
   auto visit = [&](std::size_t i, auto&& f) {
     const Vec3& p = pos[i];
     int c0[3];
@@ -101,7 +101,8 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
           for (std::int32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
             const std::int32_t j = sorted_[s];
             if (std::size_t(j) == i) continue;
-            if (domain.delta(p, pos[j]).squaredNorm() < r2) f(j);
+            const double d2 = domain.delta(p, pos[j]).squaredNorm();
+            if (d2 < r2) f(j, d2);
           }
         }
       }
@@ -143,22 +144,34 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
       t = omp_get_thread_num();
 #endif
       auto& b = buf[t];
+      // With sub-lists a pair is found as the key 2 j + (within near_radius): sorted by j as the
+      // indices are, and the distance is tested once (the sub-list had tested every pair again).
+      std::vector<std::uint64_t> keys;
       const std::size_t i_end = std::min(n, (t + 1) * chunk);
       for (std::size_t i = std::min(n, t * chunk); i < i_end; ++i)
         if (mask[i]) {
           const std::size_t first = b.size();
-          visit(i, [&](std::int32_t j) { b.push_back(j); });
-          // Sorted lists: CSR matrices need sorted columns; sums do not depend on the cell layout.
-          std::sort(b.begin() + first, b.end());
-          start[i] = static_cast<std::int64_t>(first);
-          count[i] = static_cast<std::int64_t>(b.size() - first);
           if (with_near) {
+            keys.clear();
+            visit(i, [&](std::int32_t j, double d2) {
+              keys.push_back(2 * static_cast<std::uint64_t>(j) + (d2 < near2 ? 1 : 0));
+            });
+            // Sorted lists: CSR matrices need sorted columns; sums do not depend on the cell layout.
+            std::sort(keys.begin(), keys.end());
             auto& nb = near_buf_[t];
             near_start_[i] = static_cast<std::int64_t>(nb.size());
-            for (std::size_t k = first; k < b.size(); ++k)
-              if (domain.delta(pos[i], pos[b[k]]).squaredNorm() < near2) nb.push_back(b[k]);
+            for (const std::uint64_t k : keys) {
+              const auto j = static_cast<std::int32_t>(k >> 1);
+              b.push_back(j);
+              if (k & 1) nb.push_back(j);
+            }
             near_count_[i] = static_cast<std::int64_t>(nb.size()) - near_start_[i];
+          } else {
+            visit(i, [&](std::int32_t j, double) { b.push_back(j); });
+            std::sort(b.begin() + first, b.end());
           }
+          start[i] = static_cast<std::int64_t>(first);
+          count[i] = static_cast<std::int64_t>(b.size() - first);
         }
     }
   };
