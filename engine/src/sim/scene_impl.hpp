@@ -185,6 +185,7 @@ struct Scene::Impl : State {
   std::vector<Vec3> grad_old;           // pressure predictor: grad p^n at r^n (empty: plain scheme)
   std::vector<Vec3> guard_du;           // collision guard: velocity change per particle
   std::vector<Vec3> ppe_velocity;       // PPE: the velocity whose divergence is taken, per particle
+  std::vector<double> predictor_pressure;  // max(p^n, 0), whose gradient the predictor takes
   // One set of system buffers serves the viscous step and the PPE in turn (they are never alive at
   // once): the larger of the two matrices, about 1.5 kB per fluid particle in 3D, held once.
   LinearSystem system;

@@ -61,7 +61,8 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
   grad_old.clear();
   if (def.incremental_pressure) {
     grad_old.assign(n, Vec3::Zero());
-    std::vector<double> p_pos(n);
+    std::vector<double>& p_pos = predictor_pressure;
+    p_pos.resize(n);
     for (std::size_t i = 0; i < n; ++i) p_pos[i] = std::max(p.pressure[i], 0.0);
 #pragma omp parallel for schedule(static)
     for (long r = 0; r < m; ++r) {
