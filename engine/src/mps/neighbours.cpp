@@ -85,18 +85,32 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
       range[k][1] = c0[k] + reach;
       if (domain.periodic[k] && dims[k] < 2 * reach + 1) { range[k][0] = 0; range[k][1] = dims[k] - 1; }
     }
+    // Squared distance from p to cell cc along axis k, its box widened by a billionth of a cell
+    // (more than any rounding of the cell assignment); 0 along periodic axes. A cell farther than
+    // the radius holds no pair: at the stencil's corners and edges a third of the 125 cells.
+    auto gap2 = [&](int k, int cc) {
+      if (domain.periodic[k]) return 0.0;
+      const double a = lo[k] + cc * cell[k] - 1e-9 * cell[k], b = lo[k] + (cc + 1) * cell[k] + 1e-9 * cell[k];
+      const double g = std::max({0.0, a - p[k], p[k] - b});
+      return g * g;
+    };
     for (int cz = range[2][0]; cz <= range[2][1]; ++cz) {
       int z = cz;
       if (domain.periodic[2] && dims[2] >= 2 * reach + 1) z = (z % dims[2] + dims[2]) % dims[2];
       else if (z < 0 || z >= dims[2]) continue;
+      const double gz = gap2(2, cz);
+      if (gz >= r2) continue;
       for (int cy = range[1][0]; cy <= range[1][1]; ++cy) {
         int y = cy;
         if (domain.periodic[1] && dims[1] >= 2 * reach + 1) y = (y % dims[1] + dims[1]) % dims[1];
         else if (y < 0 || y >= dims[1]) continue;
+        const double gzy = gz + gap2(1, cy);
+        if (gzy >= r2) continue;
         for (int cx = range[0][0]; cx <= range[0][1]; ++cx) {
           int x = cx;
           if (domain.periodic[0] && dims[0] >= 2 * reach + 1) x = (x % dims[0] + dims[0]) % dims[0];
           else if (x < 0 || x >= dims[0]) continue;
+          if (gzy + gap2(0, cx) >= r2) continue;
           const long c = (long(z) * dims[1] + y) * dims[0] + x;
           for (std::int32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
             const std::int32_t j = sorted_[s];
