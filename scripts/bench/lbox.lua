@@ -1,6 +1,8 @@
 -- Benchmark: the paper's L-box (SPMP, concrete No. 1, wall slip, rebar restraint) at a given
 -- spacing: `warm` seconds of flow untimed, then `steps` timed steps; prints the particle counts, the
--- seconds per step split by stage, the solver iterations per step and the peak memory per particle.
+-- seconds per step split by stage, the solver iterations per step and the peak memory per particle,
+-- then the processor seconds per step (all threads; on 1 thread the figure a loaded machine changes
+-- least) and the stage times with more digits.
 --   sccflow scripts/bench/lbox.lua [--set spacing=0.01 --set steps=10 --set warm=0 --set threads=2]
 --        [--scene KEY=VALUE: a scene option over the benchmark's, e.g. solver_tolerance=1e-4]
 --        [--set checkpoint=FILE: the warm run writes a checkpoint at its end; a later
@@ -24,7 +26,9 @@ local checkpoint = scc.param("checkpoint", "")
 if warm > 0 then
   scene:run{ t_end = warm, progress = false, checkpoint = checkpoint ~= "" and { file = checkpoint } or nil }
 end
+local cpu0 = os.clock()  -- processor time: on 1 thread a load-independent measure
 local r = scene:run{ t_end = 1e9, max_steps = steps, progress = false }
+local cpu = os.clock() - cpu0
 local function peak_memory()
   local f = io.open("/proc/self/status")
   if not f then return nil end
@@ -39,3 +43,6 @@ print(("s/step %.3f  neigh %.3f  rheo %.3f  visc %.3f  press %.3f  rest %.3f  it
       per(r.wall_time), per(r.t_neighbours), per(r.t_rheology), per(r.t_viscosity), per(r.t_pressure), per(r.t_other),
       per(r.viscosity_iterations), per(r.pressure_iterations), r.neighbour_builds,
       peak_memory() and ("%.0f"):format(peak_memory() / (c.fluid + c.boundary)) or "?"))
+print(("cpu/step %.5f  wall/step %.5f  neigh %.5f  rheo %.5f  visc %.5f  press %.5f  rest %.5f"):format(
+      per(cpu), per(r.wall_time), per(r.t_neighbours), per(r.t_rheology), per(r.t_viscosity), per(r.t_pressure),
+      per(r.t_other)))
