@@ -15,6 +15,7 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
                           std::span<const std::uint8_t> target, double radius, const Domain& domain,
                           std::span<const std::uint8_t> second, double near_radius) {
   const std::size_t n = pos.size();
+  ++generation_;
   count_.assign(n, 0);
   start_.assign(n, 0);
   pairs_ = 0;
@@ -73,7 +74,7 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
   }
 
   const double r2 = radius * radius;
-  // Visit the 27 (or fewer) cells around particle i; f(j) for each target j within radius.
+  // Visit the 125 (or fewer) cells around particle i; f(j, |r_ij|^2) for each target j within radius.
   auto visit = [&](std::size_t i, auto&& f) {
     const Vec3& p = pos[i];
     int c0[3];
@@ -84,23 +85,38 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
       range[k][1] = c0[k] + reach;
       if (domain.periodic[k] && dims[k] < 2 * reach + 1) { range[k][0] = 0; range[k][1] = dims[k] - 1; }
     }
+    // Squared distance from p to cell cc along axis k, its box widened by a billionth of a cell
+    // (more than any rounding of the cell assignment); 0 along periodic axes. A cell farther than
+    // the radius holds no pair: at the stencil's corners and edges a third of the 125 cells.
+    auto gap2 = [&](int k, int cc) {
+      if (domain.periodic[k]) return 0.0;
+      const double a = lo[k] + cc * cell[k] - 1e-9 * cell[k], b = lo[k] + (cc + 1) * cell[k] + 1e-9 * cell[k];
+      const double g = std::max({0.0, a - p[k], p[k] - b});
+      return g * g;
+    };
     for (int cz = range[2][0]; cz <= range[2][1]; ++cz) {
       int z = cz;
       if (domain.periodic[2] && dims[2] >= 2 * reach + 1) z = (z % dims[2] + dims[2]) % dims[2];
       else if (z < 0 || z >= dims[2]) continue;
+      const double gz = gap2(2, cz);
+      if (gz >= r2) continue;
       for (int cy = range[1][0]; cy <= range[1][1]; ++cy) {
         int y = cy;
         if (domain.periodic[1] && dims[1] >= 2 * reach + 1) y = (y % dims[1] + dims[1]) % dims[1];
         else if (y < 0 || y >= dims[1]) continue;
+        const double gzy = gz + gap2(1, cy);
+        if (gzy >= r2) continue;
         for (int cx = range[0][0]; cx <= range[0][1]; ++cx) {
           int x = cx;
           if (domain.periodic[0] && dims[0] >= 2 * reach + 1) x = (x % dims[0] + dims[0]) % dims[0];
           else if (x < 0 || x >= dims[0]) continue;
+          if (gzy + gap2(0, cx) >= r2) continue;
           const long c = (long(z) * dims[1] + y) * dims[0] + x;
           for (std::int32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
             const std::int32_t j = sorted_[s];
             if (std::size_t(j) == i) continue;
-            if (domain.delta(p, pos[j]).squaredNorm() < r2) f(j);
+            const double d2 = domain.delta(p, pos[j]).squaredNorm();
+            if (d2 < r2) f(j, d2);
           }
         }
       }
@@ -142,22 +158,34 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
       t = omp_get_thread_num();
 #endif
       auto& b = buf[t];
+      // With sub-lists a pair is found as the key 2 j + (within near_radius): sorted by j as the
+      // indices are, and the distance is tested once (the sub-list had tested every pair again).
+      std::vector<std::uint64_t> keys;
       const std::size_t i_end = std::min(n, (t + 1) * chunk);
       for (std::size_t i = std::min(n, t * chunk); i < i_end; ++i)
         if (mask[i]) {
           const std::size_t first = b.size();
-          visit(i, [&](std::int32_t j) { b.push_back(j); });
-          // Sorted lists: CSR matrices need sorted columns; sums do not depend on the cell layout.
-          std::sort(b.begin() + first, b.end());
-          start[i] = static_cast<std::int64_t>(first);
-          count[i] = static_cast<std::int64_t>(b.size() - first);
           if (with_near) {
+            keys.clear();
+            visit(i, [&](std::int32_t j, double d2) {
+              keys.push_back(2 * static_cast<std::uint64_t>(j) + (d2 < near2 ? 1 : 0));
+            });
+            // Sorted lists: CSR matrices need sorted columns; sums do not depend on the cell layout.
+            std::sort(keys.begin(), keys.end());
             auto& nb = near_buf_[t];
             near_start_[i] = static_cast<std::int64_t>(nb.size());
-            for (std::size_t k = first; k < b.size(); ++k)
-              if (domain.delta(pos[i], pos[b[k]]).squaredNorm() < near2) nb.push_back(b[k]);
+            for (const std::uint64_t k : keys) {
+              const auto j = static_cast<std::int32_t>(k >> 1);
+              b.push_back(j);
+              if (k & 1) nb.push_back(j);
+            }
             near_count_[i] = static_cast<std::int64_t>(nb.size()) - near_start_[i];
+          } else {
+            visit(i, [&](std::int32_t j, double) { b.push_back(j); });
+            std::sort(b.begin() + first, b.end());
           }
+          start[i] = static_cast<std::int64_t>(first);
+          count[i] = static_cast<std::int64_t>(b.size() - first);
         }
     }
   };
@@ -179,6 +207,7 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
 
 void NeighbourList::drop_targets(std::span<const std::uint8_t> drop) {
   const std::size_t n = count_.size();
+  ++generation_;
   pairs_ = 0;
   for (std::size_t i = 0; i < n; ++i) {
     std::int32_t* list = buf_[i / chunk_].data() + start_[i];

@@ -1,6 +1,8 @@
 // Stage: free surface and the implicit PPE. Reads r_star, u_star, the predictor's gradient and
 // the old pressure (initial guess); writes number_density and surface (derived) and pressure
 // (state).
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -38,17 +40,26 @@ void Scene::Impl::free_surface() {
     }
     double nd = 0, cnt = 0;
     bool fluid_near = p.kind[i] == ParticleKind::fluid;
-    // A fluid particle needs only the pairs within re_density; a wall particle looks for fluid
-    // within re_laplacian.
-    for (auto j : fluid_near ? nbr.near(i) : nbr.of(i)) {
+    // The number density needs only the pairs within re_density; a wall particle also looks for
+    // fluid within re_laplacian, in the full list if not among them (up to the first it finds).
+    for (auto j : nbr.near(i)) {
       if (bar_particle(j)) continue;  // the bar's share comes from its geometry (below)
       const double d = domain.delta(p.r_star[i], p.r_star[j]).norm();
       const double w = weight(d, re);
       if (w > 0) { nd += w; ++cnt; }
       if (!fluid_near && p.kind[j] == ParticleKind::fluid && d < re_l &&
           !occluded(i, j, domain.delta(p.r_star[i], p.r_star[j])))
-        fluid_near = true;
+        fluid_near = true;  // fluid in front of this wall particle
     }
+    if (!fluid_near)
+      for (auto j : nbr.of(i)) {
+        if (p.kind[j] != ParticleKind::fluid) continue;
+        const Vec3 rij = domain.delta(p.r_star[i], p.r_star[j]);
+        if (rij.norm() < re_l && !occluded(i, j, rij)) {
+          fluid_near = true;
+          break;
+        }
+      }
     if (!bar_refs.empty() && p.kind[i] == ParticleKind::fluid) add_bar_density(p.r_star[i], nd, cnt);
     p.number_density[i] = nd;
     // 1: free surface (p = 0); 2: a dry wall particle, out of the PPE and a no-flux neighbour.
@@ -90,69 +101,77 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
   // With the pressure predictor the divergence is taken of u* + (dt/rho) grad p^n, the velocity
   // without any pressure: the PPE stays memoryless (solves for the whole p^{n+1}).
   const bool predictor = !grad_old.empty();
-  auto vel = [&](std::int32_t j) -> Vec3 {
-    if (p.kind[j] != ParticleKind::fluid) return p.velocity[j];
-    if (predictor) return p.u_star[j] + (dt / p.density[j]) * grad_old[j];
-    return p.u_star[j];
-  };
+  // Once per particle, not once per pair and side.
+  std::vector<Vec3>& vel = ppe_velocity;
+  vel.resize(n);
+#pragma omp parallel for schedule(static)
+  for (long j = 0; j < static_cast<long>(n); ++j) {
+    if (p.kind[j] != ParticleKind::fluid) vel[j] = p.velocity[j];
+    else if (predictor) vel[j] = p.u_star[j] + (dt / p.density[j]) * grad_old[j];
+    else vel[j] = p.u_star[j];
+  }
   LinearSystem& sys = system;
-  begin_system(sys, p.r_star, re_l, 1);
-  const int* outer = sys.A.outerIndexPtr();
+  begin_rows(sys, row_caps().ppe, 1);
+  int* outer = sys.A.outerIndexPtr();
   int* inner = sys.A.innerIndexPtr();
   double* val = sys.A.valuePtr();
   Eigen::MatrixXd& B = sys.B;
   Eigen::MatrixXd& X = sys.X;
   bool dirichlet = false;
   const double alpha = def.compressibility / (dt * dt);
-#pragma omp parallel for schedule(static) reduction(|| : dirichlet)
-  for (long r = 0; r < m; ++r) {
-    const auto i = rows[r];
-    double diag = alpha;
-    double div = 0;
-    bool near_surface = false;
-    int at = outer[r];
-    int diag_at = -1;
-    for (auto j : nbr.of(i)) {
-      if (!p.active[j]) continue;
-      const Vec3 rij = domain.delta(p.r_star[i], p.r_star[j]);
-      const double d = rij.norm();
-      const double wd = weight(d, re_d);
-      if (wd > 0) {
-        div += (vel(j) - vel(i)).dot(rij) * wd / (d * d);
-        near_surface = near_surface || (p.surface[j] && p.kind[j] == ParticleKind::fluid);
+#pragma omp parallel reduction(|| : dirichlet)
+  for (int chunk = omp_get_thread_num(); chunk < sys.chunks; chunk += omp_get_num_threads()) {
+    int at = sys.chunk_base[chunk];
+    for (long r = sys.chunk_row[chunk]; r < sys.chunk_row[chunk + 1]; ++r) {
+      const auto i = rows[r];
+      double diag = alpha;
+      double div = 0;
+      bool near_surface = false;
+      outer[r] = at;
+      int diag_at = -1;
+      for (auto j : nbr.of(i)) {
+        if (!p.active[j]) continue;
+        const Vec3 rij = domain.delta(p.r_star[i], p.r_star[j]);
+        const double d = rij.norm();
+        const double wd = weight(d, re_d);
+        if (wd > 0) {
+          div += (vel[j] - vel[i]).dot(rij) * wd / (d * d);
+          near_surface = near_surface || (p.surface[j] && p.kind[j] == ParticleKind::fluid);
+        }
+        // Dummies and the particles of bars met through their geometry are no PPE neighbours: the
+        // bar's surface is impermeable (no pressure coupling through it), its share of the number
+        // density came from free_surface.
+        if (p.kind[j] == ParticleKind::dummy || bar_particle(j)) continue;
+        const double w = weight(d, re_l);
+        if (w == 0 || occluded(i, j, rij)) continue;  // no coupling through a wall
+        const double a = c * w * 2.0 / (p.density[i] + p.density[j]);
+        if (unknown[j] >= 0) {
+          diag += a;
+          if (diag_at < 0 && j > i) diag_at = at++;
+          inner[at] = unknown[j];
+          val[at] = -a;
+          ++at;
+        } else if (p.surface[j] == 1) {
+          diag += a;
+          dirichlet = true;  // neighbour on the free surface: p_j = 0
+        }  // else a dry wall particle (surface 2): no flux
       }
-      // Dummies and the particles of bars met through their geometry are no PPE neighbours: the
-      // bar's surface is impermeable (no pressure coupling through it), its share of the number
-      // density came from free_surface.
-      if (p.kind[j] == ParticleKind::dummy || bar_particle(j)) continue;
-      const double w = weight(d, re_l);
-      if (w == 0) continue;
-      // Occluded pairs (the far face of a thin wall) keep their place in the pattern with a zero.
-      const double a = occluded(i, j, rij) ? 0.0 : c * w * 2.0 / (p.density[i] + p.density[j]);
-      if (unknown[j] >= 0) {
-        diag += a;
-        if (diag_at < 0 && j > i) diag_at = at++;
-        inner[at] = unknown[j];
-        val[at] = -a;
-        ++at;
-      } else if (a > 0 && p.surface[j] == 1) {
-        diag += a;
-        dirichlet = true;  // neighbour on the free surface: p_j = 0
-      }  // else a dry wall particle: no flux
+      if (diag_at < 0) diag_at = at++;
+      inner[diag_at] = static_cast<int>(r);
+      val[diag_at] = diag;
+      div *= gd;
+      // Next to the free surface a low n* is the truncated neighbourhood, not an expansion: there
+      // only compression is corrected (else the term pulls the surface rows outwards for ever,
+      // docs/stability.md "no_flow").
+      double dn = p.number_density[i] - n0;
+      if (near_surface) dn = std::max(dn, 0.0);
+      const double src = (1.0 - gamma) * div / dt - gamma * dn / (n0 * dt * dt);
+      B(r, 0) = -src;
+      X(r, 0) = p.pressure[i];
     }
-    if (diag_at < 0) diag_at = at++;
-    inner[diag_at] = static_cast<int>(r);
-    val[diag_at] = diag;
-    div *= gd;
-    // Next to the free surface a low n* is the truncated neighbourhood, not an expansion: there
-    // only compression is corrected (else the term pulls the surface rows outwards for ever,
-    // docs/stability.md "no_flow").
-    double dn = p.number_density[i] - n0;
-    if (near_surface) dn = std::max(dn, 0.0);
-    const double src = (1.0 - gamma) * div / dt - gamma * dn / (n0 * dt * dt);
-    B(r, 0) = -src;
-    X(r, 0) = p.pressure[i];
+    sys.chunk_end[chunk] = at;
   }
+  end_rows(sys);
   solver::SparseMatrix& A = sys.A;
   if (!dirichlet && alpha == 0) {
     // A closed, completely filled container: the pressure is fixed up to a constant. A tiny
