@@ -12,30 +12,46 @@
 -- theory (Liu and Mei 1989) obeys rho g h (sin(alpha) - cos(alpha) dh/dx) = tau_y, i.e. it
 -- rises from 0 at the front x_f towards h_c upstream along
 --   x_f - x = -(h + h_c ln(1 - h / h_c)) / tan(alpha).
--- tau_y is chosen from alpha so that h_c = n l0 at every angle (n particles deep).
+-- tau_y is chosen from alpha so that h_c (0.05 m) is the same at every angle, n = h_c / l0 particles deep.
 --
--- Printed for each angle: the time to rest (the first time the mean fluid speed falls below
--- u_rest and stays there to t_end; "not at rest" otherwise), the mean and the largest speed at the
--- end, the plateau depth (the mean column depth between x = h_c and the middle of the deposit)
--- against h_c, its error, and the profile's RMS difference from the lubrication profile pinned
--- at the measured front, over the columns from the middle of the deposit to the front.
+-- With `projection` (default 1) the scene has yield_projection on: connected unyielded fluid moves
+-- rigidly and sticks where it touches the plane (engine/src/stages/plugs.cpp); 0 runs the
+-- regularised law alone (which creeps: docs/rheology.md, issue 10).
+--
+-- Printed for each resolution (n = h_c / l0, `resolutions`) and angle: the time to rest, the mean
+-- and the largest fluid speed at the end, the plateau depth (the mean column depth between x = h_c
+-- and the middle of the deposit) against h_c, its error, and the profile's RMS difference from the
+-- lubrication profile pinned at the measured front, over the columns from the middle of the
+-- deposit to the front.
+-- Rest: sampled every `every` s, at rest when the mean fluid speed is below u_rest (1e-4 m/s) and
+-- the largest below u_rest_max (1e-3 m/s); the time to rest is the first sample from which that
+-- holds to the end; the run ends once it has held for `hold` s (1 s) or at t_end. Not at rest by
+-- t_end fails.
 -- Depth of a column: the highest fluid particle within l0/2 of x, plus l0/2 (scene:surface_height).
--- Bound: plateau depth within `bound` (default 10 %) of h_c.
+-- Bound: plateau depth within `bound` l0 (default 1, one particle layer: the depth is read from
+-- particle centres, so it is known to l0) of h_c, i.e. 10 % at n = 10 and 5 % at n = 20.
 local scc = require "scc"
 local V = require "scc.validation"
 local g = scc.geometry
 
 local rho, eta = 1000, scc.param("eta", 10)
-local n = scc.param("n", 10)
-local l0 = scc.param("l0", 0.005)
-local hc = n * l0
+local hc = scc.param("h_c", 0.05)  -- m
 local preyield = scc.param("preyield", 1000)
 local t_end = scc.param("t_end", 20)
-local u_rest = scc.param("u_rest", 1e-3)
+local u_rest = scc.param("u_rest", 1e-4)
+local u_rest_max = scc.param("u_rest_max", 1e-3)
+local hold = scc.param("hold", 1.0)
 local dt_max = scc.param("dt_max", 2e-3)
-local every = scc.param("every", 0.5)
-local angles = {}
-for a in tostring(scc.param("angles", "20,30,45")):gmatch("[^,]+") do angles[#angles + 1] = tonumber(a) end
+local every = scc.param("every", 0.25)
+local projection = scc.param("projection", 1) ~= 0
+local bound_l0 = scc.param("bound", 1.0)
+local function list(key, default)
+  local out = {}
+  for a in tostring(scc.param(key, default)):gmatch("[^,]+") do out[#out + 1] = tonumber(a) end
+  return out
+end
+local angles = list("angles", "20,30,45")
+local resolutions = list("resolutions", scc.param("n", "10"))
 
 local function lubrication_x(h, alpha) -- distance behind the front at which the deposit is h deep
   return -(h + hc * math.log(1 - h / hc)) / math.tan(alpha)
@@ -49,8 +65,10 @@ local function lubrication_h(dx, alpha) -- its inverse by bisection, dx >= 0
   return 0.5 * (lo + hi)
 end
 
-V.header(string.format("Inclined plane: h_c = %d l0 = %.3g m, l0 = %g m, eta = %g Pa s, preyield %g eta, t_end %g s",
-  n, hc, l0, eta, preyield, t_end))
+V.header(string.format("Inclined plane: h_c = %.3g m, eta = %g Pa s, preyield %g eta, yield_projection %s, t_end %g s, rest: mean < %g m/s and max < %g m/s for %g s",
+  hc, eta, preyield, tostring(projection), t_end, u_rest, u_rest_max, hold))
+for _, n in ipairs(resolutions) do
+local l0 = hc / n
 for _, deg in ipairs(angles) do
   local alpha = math.rad(deg)
   local gv = 9.81
@@ -58,7 +76,8 @@ for _, deg in ipairs(angles) do
   local length = 24 * hc
   local clock = V.clock()
   local scene = scc.scene{ dim = 2, spacing = l0, gravity = { gv * math.sin(alpha), -gv * math.cos(alpha) },
-                           dt_max = dt_max, courant = 0.2, threads = 1 }
+                           dt_max = dt_max, courant = 0.2, threads = 1,
+                           yield_projection = projection }
   local tank = g.open_box{ min = { 0, 0 }, max = { length, 5 * hc } }
   scene:walls(tank, { name = "plane", slip = "no_slip" })
   local m = scene:material{ name = "bingham", density = rho, model = "bingham", yield_stress = tau_y,
@@ -66,7 +85,7 @@ for _, deg in ipairs(angles) do
   scene:fill(g.box{ min = { 0, 0 }, max = { 4 * hc, 3 * hc } }, m, { formwork = tank })
   local rest_since, t, steps = nil, 0, 0
   local mean_u, max_u = 0, 0
-  while t < t_end - 1e-9 do
+  while t < t_end - 1e-9 and not (rest_since and t - rest_since >= hold - 1e-9) do
     local r = scene:run{ t_end = math.min(t + every, t_end), progress = false }
     steps, t = steps + r.steps, scene:time()
     local s = scene:box_stats{ min = { -1, -1 }, max = { 2 * length, 2 }, field = "speed" }
@@ -74,7 +93,7 @@ for _, deg in ipairs(angles) do
     local v = scene:field("velocity", "fluid")
     max_u = 0
     for i = 1, #v do max_u = math.max(max_u, math.sqrt(v[i][1] ^ 2 + v[i][2] ^ 2)) end
-    if mean_u < u_rest then rest_since = rest_since or t else rest_since = nil end
+    if mean_u < u_rest and max_u < u_rest_max then rest_since = rest_since or t else rest_since = nil end
   end
   local xf = scene:flow_front{ axis = "x", sign = 1 }
   -- column depths
@@ -102,12 +121,14 @@ for _, deg in ipairs(angles) do
   local err = math.abs(plateau - hc) / hc
   local rms = ne > 0 and math.sqrt(e2 / ne) or 0 / 0
   local wall = clock()
-  print(string.format("alpha %4.1f deg: tau_y %7.2f Pa | rest %s | end: mean speed %.2e m/s, max %.2e m/s | front %.1f mm",
+  print(string.format("n %d, alpha %4.1f deg: tau_y %7.2f Pa | rest %s | end: mean speed %.2e m/s, max %.2e m/s | front %.1f mm",
     deg, tau_y, rest_since and string.format("at %5.1f s", rest_since) or "not reached", mean_u, max_u, 1e3 * xf))
   print(string.format("               plateau depth %.2f mm vs h_c %.2f mm: error %.1f %% | profile RMS vs lubrication %.2f mm (%.2f l0) | %d steps, %.0f s wall",
     1e3 * plateau, 1e3 * hc, 100 * err, 1e3 * rms, rms / l0, steps, wall))
   V.record{ case = string.format("inclined_plane_%g", deg), resolution = n, dt = t / steps, error = err, wall_time_s = wall }
-  V.check(string.format("plateau depth error at %g deg", deg), err, scc.param("bound", 0.10))
+  V.check(string.format("plateau depth error at n = %d, %g deg", n, deg), err, bound_l0 / n)
+  V.check(string.format("at rest by t_end at n = %d, %g deg (1: not)", n, deg), rest_since and 0 or 1, 0.5)
   scene:close()
+end
 end
 V.finish("inclined_plane")

@@ -103,7 +103,49 @@ Vec3 spin_of(const RigidBody& b, const Mat3& R, const Vec3& L, int dim) {
     if (b.principal_moments(k) > floor) wp(k) = Lp(k) / b.principal_moments(k);
   return R * b.principal_axes * wp;
 }
+
+// omega = I^+ L for an inertia given in the world frame (eigen-decomposed here), as spin_of.
+Vec3 spin_of_world(const Mat3& I, const Vec3& L, int dim) {
+  if (dim == 2) return I(2, 2) > 0 ? Vec3(0, 0, L.z() / I(2, 2)) : Vec3::Zero();
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(I);
+  const Vec3 moments = eig.eigenvalues();
+  const Vec3 Lp = eig.eigenvectors().transpose() * L;
+  const double floor = 1e-12 * moments(2);
+  Vec3 wp = Vec3::Zero();
+  for (int k = 0; k < 3; ++k)
+    if (moments(k) > floor) wp(k) = Lp(k) / moments(k);
+  return eig.eigenvectors() * wp;
+}
 }  // namespace
+
+RigidMotion rigid_projection(std::span<const double> mass, std::span<const Vec3> offset,
+                             std::span<const Vec3> velocity, int dim) {
+  if (mass.size() != offset.size() || mass.size() != velocity.size() || mass.empty())
+    throw ConfigError("rigid projection: expected as many masses, offsets and velocities, and at least one, got " +
+                      std::to_string(mass.size()) + ", " + std::to_string(offset.size()) + " and " +
+                      std::to_string(velocity.size()));
+  double M = 0;
+  Vec3 P = Vec3::Zero();
+  for (std::size_t k = 0; k < mass.size(); ++k) {
+    M += mass[k];
+    P += mass[k] * velocity[k];
+  }
+  RigidMotion r;
+  r.velocity = P / M;
+  Vec3 L = Vec3::Zero();
+  Mat3 I = Mat3::Zero();
+  for (std::size_t k = 0; k < mass.size(); ++k) {
+    const Vec3& d = offset[k];
+    L += mass[k] * d.cross(velocity[k] - r.velocity);
+    I += mass[k] * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
+  }
+  r.omega = spin_of_world(I, L, dim);
+  if (dim == 2) {
+    r.velocity.z() = 0;
+    r.omega.x() = r.omega.y() = 0;
+  }
+  return r;
+}
 
 void advance_rigid_body(RigidBody& b, std::span<Vec3> velocity, double dt, int dim) {
   const Mat3 R = b.orientation.toRotationMatrix();

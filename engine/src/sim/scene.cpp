@@ -280,6 +280,16 @@ void Scene::initialize() {
     s.need_normal_stress |= rheology::needs_normal_stress(m.law);
     s.need_strain |= rheology::accumulates_strain(m.law);
   }
+  // Plugs (yield_projection): Bingham materials with a yield stress. Not VGM, mortar or the CA
+  // assembly: their pre-yield lines are the paper's finite slopes (VGM: tau_f / gamma_dot_f, a
+  // physical viscoelastic stage), and their yield stress follows sigma_n (docs/rheology.md).
+  s.plug_material.assign(s.materials.size(), 0);
+  s.any_plugs = false;
+  for (std::size_t k = 0; k < s.materials.size(); ++k)
+    if (const auto* b = std::get_if<rheology::Bingham>(&s.materials[k].law); b && d.yield_projection && b->yield_stress > 0) {
+      s.plug_material[k] = 1;
+      s.any_plugs = true;
+    }
   for (const auto& w : s.walls) {
     s.any_murata |= w.def.slip == WallSlip::murata;
     s.any_motion |= bool(w.motion);

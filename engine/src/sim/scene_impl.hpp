@@ -136,6 +136,10 @@ struct Scene::Impl : State {
   // What the scene's laws need (a scene runs only what it needs).
   bool need_rheology = false, need_normal_stress = false, need_strain = false, any_murata = false,
        any_motion = false;
+  // yield_projection is on and some material has it (plug_material[m]: Bingham with tau_y > 0).
+  bool any_plugs = false;
+  static constexpr std::int32_t plug_unyielded = -2;  // `plug` of a candidate between the two plug stages
+  std::vector<std::uint8_t> plug_material;
 
   // Round bars met through their geometry (stages/bars.cpp; docs/method.md, "Bars"): every bar
   // of a wall with bars, built at initialize from the walls' definitions. Empty in a scene
@@ -266,6 +270,15 @@ struct Scene::Impl : State {
   void begin_system(LinearSystem& sys, const std::vector<Vec3>& pos, double re, int rhs) const;
   double choose_dt();  // also sets max_speed_start
   void compute_rheology(double dt);
+  // gamma_dot = sqrt(2 D:D) of the velocity field `vel` at fluid particle i (the rheology stage's
+  // corrected gradient; no-slip walls mirrored with their own velocity); if sw is given, also the
+  // MPS weights and weighted clamped pressures of the fluid neighbours (the normal stress).
+  double shear_rate_of(std::size_t i, const std::vector<Vec3>& vel, double* sw = nullptr, double* swp = nullptr) const;
+  // Plugs (stages/plugs.cpp; yield_projection): after the viscous step, marks in `plug` (-2) the
+  // fluid whose law is on its pre-yield branch at the shear rate of u*; after the guards, moves
+  // each connected set of them rigidly (at rest where it touches a fixed no-slip wall).
+  void mark_unyielded();
+  void project_plugs(double dt);
   double restraint_stress(std::size_t i, double dt);  // Eq. 17 term; advances restraint_strain
   int solve_viscosity(double dt, StepReport& rep);
   int collision_guard(double dt, std::vector<Vec3>& pos, std::vector<Vec3>& vel);

@@ -1,7 +1,8 @@
 // One I-MPS time step as a pipeline of stages (docs/method.md, "One step"), run as a
 // transaction:
 //   walls -> neighbours -> rheology -> implicit viscosity -> prediction -> collision guard ->
-//   number density and free surface -> implicit PPE -> correction -> guards -> rigid bodies ->
+//   [yield test] -> number density and free surface -> implicit PPE -> correction -> guards ->
+//   [plugs] -> rigid bodies ->
 //   shear strain -> checks.
 // Each stage is one file in engine/src/stages/ whose head says what it reads and writes.
 #include <omp.h>
@@ -138,6 +139,7 @@ StepReport Scene::Impl::advance(double dt) {
   rep.t_rheology = t2 - t1;
 
   s.solve_viscosity(dt, rep);
+  if (s.any_plugs) s.mark_unyielded();  // yield test on u* (stages/plugs.cpp)
   double t3 = omp_get_wtime();
   rep.t_viscosity = t3 - t2;
 
@@ -156,6 +158,7 @@ StepReport Scene::Impl::advance(double dt) {
   rep.collisions += s.collision_guard(dt, s.p.position, s.p.velocity);
   rep.collisions += s.surface_guard();
   rep.collisions += s.bar_guard();  // fluid kept R + 0.3 l0 off bar axes (stages/bars.cpp)
+  if (s.any_plugs) s.project_plugs(dt);  // unyielded plugs move rigidly (stages/plugs.cpp)
   if (!s.bodies.empty()) s.move_bodies(dt);  // PMS: rigid clusters (CA particles) move as one
   if (s.need_strain) {
     for (long i = 0; i < n; ++i)

@@ -83,8 +83,15 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
   // With the pressure predictor the divergence is taken of u* + (dt/rho) grad p^n, the velocity
   // without any pressure: the PPE stays memoryless (solves for the whole p^{n+1}).
   const bool predictor = !grad_old.empty();
+  // Unyielded fluid (yield_projection, stages/plugs.cpp) will move rigidly: no viscous stress acts
+  // within it, so its velocity without pressure is u^n + dt (g + f). (The viscous predictor holds a
+  // very viscous region nearly still, so u^ = u* + (dt/rho) grad p^n would carry only the last
+  // pressure gradient, and the PPE would return p^n again with the error of its operators added:
+  // a pinned plug's pressure grew by 100 Pa per step on a jittered layer.)
+  const Vec3 accel = def.gravity + def.body_force;
   auto vel = [&](std::int32_t j) -> Vec3 {
     if (p.kind[j] != ParticleKind::fluid) return p.velocity[j];
+    if (any_plugs && p.plug[j] == plug_unyielded) return p.velocity[j] + dt * accel;
     if (predictor) return p.u_star[j] + (dt / p.density[j]) * grad_old[j];
     return p.u_star[j];
   };

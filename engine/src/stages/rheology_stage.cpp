@@ -16,38 +16,41 @@ namespace scc {
 using mps::weight;
 using stages::is_boundary;
 
+double Scene::Impl::shear_rate_of(std::size_t i, const std::vector<Vec3>& vel, double* sw, double* swp) const {
+  const double re = def.re_density * def.spacing;
+  Mat3 S = Mat3::Zero();
+  mps::MomentMatrix M;
+  for (auto j : nbr.near(i)) {
+    if (is_boundary(p.kind[j]) && walls[p.wall[j]].def.slip != WallSlip::no_slip) continue;
+    const Vec3 r = domain.delta(p.position[i], p.position[j]);
+    const double d2 = r.squaredNorm();
+    const double w = weight(std::sqrt(d2), re);
+    if (w == 0) continue;
+    // A wall particle carries its own velocity (vel is a fluid field: u* has none for walls).
+    const Vec3 du = p.kind[j] == ParticleKind::fluid ? Vec3(vel[j] - vel[i])
+                                                     : Vec3(noslip_beta(i, j, r) * (p.velocity[j] - vel[i]));
+    S += (w / d2) * du * r.transpose();
+    M.add(r, w / d2);
+    if (sw && p.kind[j] == ParticleKind::fluid) {
+      *sw += w;
+      *swp += w * std::max(p.pressure[j], 0.0);
+    }
+  }
+  // Corrective matrix where the neighbourhood is not degenerate; plain MPS gradient otherwise.
+  const Mat3 G = mps::corrected_velocity_gradient(S, M, lc.n0_density, def.dim, mps::well_spread_strain);
+  const Mat3 D = 0.5 * (G + G.transpose());
+  return std::sqrt(2.0 * D.cwiseProduct(D).sum());
+}
+
 // Strain rate from the velocity gradient (corrective-matrix MPS gradient), normal stress from the
 // clamped, neighbour-averaged pressure, and the effective viscosity of each particle's law.
 void Scene::Impl::compute_rheology(double dt) {
-  const double re = def.re_density * def.spacing;
-  const int dim = def.dim;
-  const double n0 = lc.n0_density;
   const long n = static_cast<long>(p.size());
 #pragma omp parallel for schedule(static)
   for (long i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
-    Mat3 S = Mat3::Zero();
-    mps::MomentMatrix M;
     double sw = 0, swp = 0;
-    for (auto j : nbr.near(i)) {
-      if (is_boundary(p.kind[j]) && walls[p.wall[j]].def.slip != WallSlip::no_slip) continue;
-      const Vec3 r = domain.delta(p.position[i], p.position[j]);
-      const double d2 = r.squaredNorm();
-      const double w = weight(std::sqrt(d2), re);
-      if (w == 0) continue;
-      const Vec3 du = p.kind[j] == ParticleKind::fluid ? Vec3(p.velocity[j] - p.velocity[i])
-                                                       : Vec3(noslip_beta(i, j, r) * (p.velocity[j] - p.velocity[i]));
-      S += (w / d2) * du * r.transpose();
-      M.add(r, w / d2);
-      if (p.kind[j] == ParticleKind::fluid) {
-        sw += w;
-        swp += w * std::max(p.pressure[j], 0.0);
-      }
-    }
-    // Corrective matrix where the neighbourhood is not degenerate; plain MPS gradient otherwise.
-    const Mat3 G = mps::corrected_velocity_gradient(S, M, n0, dim, mps::well_spread_strain);
-    const Mat3 D = 0.5 * (G + G.transpose());
-    const double gd = std::sqrt(2.0 * D.cwiseProduct(D).sum());
+    const double gd = shear_rate_of(i, p.velocity, &sw, &swp);
     p.shear_rate[i] = gd;
     rheology::PointState st;
     st.shear_rate = gd;

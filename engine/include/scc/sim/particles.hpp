@@ -77,6 +77,8 @@ struct FieldInfo {
   X(double, normal_stress, 0.0, "Pa", derived, rheology, plain, "sigma_n used by the law, incl. rebar restraint")  \
   X(double, restraint_strain, 0.0, "-", state, rheology, plain,                                                    \
     "shear strain since entering a rebar interval (Eq. 17), >= 0")                                                 \
+  X(std::int32_t, plug, -1, "-", derived, never, one_based,                                                        \
+    "fluid in a plug of unyielded yield-stress fluid moved rigidly this step (yield_projection): plug id")         \
   X(std::int32_t, wall, -1, "-", constant, never, plain, "boundary: wall id; fluid: -1")                           \
   X(Vec3, normal, Vec3::Zero(), "-", constant, never, plain, "boundary: unit normal into the fluid; fluid: 0")     \
   X(std::int8_t, layer, 0, "-", constant, never, plain,                                                            \

@@ -54,4 +54,21 @@ inline Vec3 member_offset(const RigidBody& b, std::size_t m) { return b.orientat
 // axes). dim 2: motion in the x-y plane, rotation about z.
 void advance_rigid_body(RigidBody& b, std::span<Vec3> velocity, double dt, int dim);
 
+// The rigid motion of a set of point masses: velocity V of the centre of mass (m/s) and angular
+// velocity omega (rad/s; 2D: z only).
+struct RigidMotion {
+  Vec3 velocity{0, 0, 0};
+  Vec3 omega{0, 0, 0};
+};
+
+// The same mass-weighted least-squares projection as advance_rigid_body, for a set of point masses
+// that is not a body (a plug of unyielded fluid, engine/src/stages/plugs.cpp): masses m_k (kg,
+// > 0), offsets d_k from their centre of mass (m, world frame; sum m d = 0) and velocities u_k
+// (m/s), all of one length:
+//   V = sum m u / M,  L = sum m d x (u - V),  omega = I^+ L,  I = sum m (|d|^2 1 - d d^T).
+// The rigid velocities V + omega x d_k keep the linear momentum and the angular momentum about
+// the centre. dim 2: V in the x-y plane, omega about z.
+RigidMotion rigid_projection(std::span<const double> mass, std::span<const Vec3> offset,
+                             std::span<const Vec3> velocity, int dim);
+
 }  // namespace scc

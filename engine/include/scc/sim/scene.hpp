@@ -63,6 +63,9 @@ namespace scc {
   X(double, max_speed, 100.0, "m/s", positive(), "a particle faster than this fails the step (NumericalError)")  \
   X(double, max_step_motion, 1.0, "l0", positive(),                                                                \
     "a fluid particle that moves farther than this in one step fails the step (NumericalError)")                  \
+  X(bool, yield_projection, false, "-", any(),                                                                     \
+    "plugs: connected unyielded Bingham fluid (yield stress > 0, pre-yield branch at the viscous predictor's shear rate) " \
+    "moves rigidly, at rest where it touches a fixed no-slip wall (docs/rheology.md, issue 10)")                \
   X(int, threads, 0, "-", closed(0, 512), "OpenMP threads, 0 = the OpenMP default (all cores; docs/benchmarks.md)")
 
 inline constexpr ParamAlias kSceneAliases[] = {{"tolerance", "solver_tolerance"},
