@@ -118,13 +118,14 @@ for _, deg in ipairs(angles) do
     end
   end
   local plateau = cnt > 0 and sum / cnt or 0 / 0
-  local err = math.abs(plateau - hc) / hc
+  local signed = (plateau - hc) / hc
+  local err = math.abs(signed)
   local rms = ne > 0 and math.sqrt(e2 / ne) or 0 / 0
   local wall = clock()
   print(string.format("n %d, alpha %4.1f deg: tau_y %7.2f Pa | rest %s | end: mean speed %.2e m/s, max %.2e m/s | front %.1f mm",
-    deg, tau_y, rest_since and string.format("at %5.1f s", rest_since) or "not reached", mean_u, max_u, 1e3 * xf))
-  print(string.format("               plateau depth %.2f mm vs h_c %.2f mm: error %.1f %% | profile RMS vs lubrication %.2f mm (%.2f l0) | %d steps, %.0f s wall",
-    1e3 * plateau, 1e3 * hc, 100 * err, 1e3 * rms, rms / l0, steps, wall))
+    n, deg, tau_y, rest_since and string.format("at %5.1f s", rest_since) or "not reached", mean_u, max_u, 1e3 * xf))
+  print(string.format("               plateau depth %.2f mm vs h_c %.2f mm: error %+.1f %% (%+.2f l0) | profile RMS vs lubrication %.2f mm (%.2f l0) | %d steps, %.0f s wall",
+    1e3 * plateau, 1e3 * hc, 100 * signed, (plateau - hc) / l0, 1e3 * rms, rms / l0, steps, wall))
   V.record{ case = string.format("inclined_plane_%g", deg), resolution = n, dt = t / steps, error = err, wall_time_s = wall }
   V.check(string.format("plateau depth error at n = %d, %g deg", n, deg), err, bound_l0 / n)
   V.check(string.format("at rest by t_end at n = %d, %g deg (1: not)", n, deg), rest_since and 0 or 1, 0.5)

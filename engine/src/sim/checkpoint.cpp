@@ -318,7 +318,15 @@ void Scene::Impl::read_checkpoint(const std::string& path) {
   Particles q;
   Handle pg = io::h5::open_group(file.get(), "particles", path);
   q.visit([&](const FieldInfo& f, auto& a) {
-    if (f.role != FieldRole::scratch) get(pg.get(), std::string(f.name), a, n, path);
+    if (f.role == FieldRole::scratch) return;
+    // Fields added after version 2 was fixed (yield_projection's): absent from older files, they
+    // start from their initial values.
+    if ((f.name == "predictor_shear_rate" || f.name == "plug") && !io::h5::has_link(pg.get(), std::string(f.name))) {
+      using T = typename std::decay_t<decltype(a)>::value_type;
+      a.assign(n, f.name == "plug" ? T(-1) : T(0));
+      return;
+    }
+    get(pg.get(), std::string(f.name), a, n, path);
   });
   const bool valid = io::h5::read_int_attribute(m, "lists_valid", path) != 0;
   if (valid) get(pg.get(), "x_list", q.x_list, n, path);

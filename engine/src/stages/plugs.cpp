@@ -56,6 +56,7 @@ void Scene::Impl::mark_unyielded() {
     if (p.kind[i] != ParticleKind::fluid || p.body[i] >= 0 || !plug_material[p.material[i]]) continue;
     rheology::PointState st;
     st.shear_rate = shear_rate_of(i, p.u_star);
+    p.predictor_shear_rate[i] = st.shear_rate;
     st.shear_strain = p.shear_strain[i];
     if (rheology::evaluate(materials[p.material[i]].law, st).branch == rheology::Branch::preyield) p.plug[i] = candidate;
   }

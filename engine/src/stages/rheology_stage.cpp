@@ -46,6 +46,7 @@ double Scene::Impl::shear_rate_of(std::size_t i, const std::vector<Vec3>& vel, d
 // clamped, neighbour-averaged pressure, and the effective viscosity of each particle's law.
 void Scene::Impl::compute_rheology(double dt) {
   const long n = static_cast<long>(p.size());
+  const bool lagged_rate = any_plugs && def.plug_rate == "predictor";
 #pragma omp parallel for schedule(static)
   for (long i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
@@ -54,6 +55,9 @@ void Scene::Impl::compute_rheology(double dt) {
     p.shear_rate[i] = gd;
     rheology::PointState st;
     st.shear_rate = gd;
+    // yield_projection: a plug material's law reads the shear rate of the last viscous predictor,
+    // not that of u^n, which carries the correction's noise (stages/plugs.cpp).
+    if (lagged_rate && plug_material[p.material[i]] && p.body[i] < 0) st.shear_rate = p.predictor_shear_rate[i];
     st.shear_strain = p.shear_strain[i];
     if (need_normal_stress) {
       st.normal_stress = (std::max(p.pressure[i], 0.0) + swp) / (1.0 + sw);

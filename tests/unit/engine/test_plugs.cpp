@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "scc/core/error.hpp"
 #include "scc/sim/rigid_body.hpp"
 #include "scc/sim/scene.hpp"
 #include "tank.hpp"

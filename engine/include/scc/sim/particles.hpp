@@ -77,6 +77,8 @@ struct FieldInfo {
   X(double, normal_stress, 0.0, "Pa", derived, rheology, plain, "sigma_n used by the law, incl. rebar restraint")  \
   X(double, restraint_strain, 0.0, "-", state, rheology, plain,                                                    \
     "shear strain since entering a rebar interval (Eq. 17), >= 0")                                                 \
+  X(double, predictor_shear_rate, 0.0, "1/s", state, never, plain,                                               \
+    "yield_projection: gamma_dot of the viscous predictor u* (last step), which the law of a plug material reads") \
   X(std::int32_t, plug, -1, "-", derived, never, one_based,                                                        \
     "fluid in a plug of unyielded yield-stress fluid moved rigidly this step (yield_projection): plug id")         \
   X(std::int32_t, wall, -1, "-", constant, never, plain, "boundary: wall id; fluid: -1")                           \

@@ -66,6 +66,8 @@ namespace scc {
   X(bool, yield_projection, false, "-", any(),                                                                     \
     "plugs: connected unyielded Bingham fluid (yield stress > 0, pre-yield branch at the viscous predictor's shear rate) " \
     "moves rigidly, at rest where it touches a fixed no-slip wall (docs/rheology.md, issue 10)")                \
+  X(std::string, plug_rate, "predictor", "-", one_of("predictor|velocity"),                                        \
+    "yield_projection: the shear rate the law of a yield-stress material reads: of the last viscous predictor u* or of the velocity u^n") \
   X(int, threads, 0, "-", closed(0, 512), "OpenMP threads, 0 = the OpenMP default (all cores; docs/benchmarks.md)")
 
 inline constexpr ParamAlias kSceneAliases[] = {{"tolerance", "solver_tolerance"},
