@@ -112,6 +112,16 @@ for _, deg in ipairs(angles) do
       e2, ne = e2 + (c.h - ha) ^ 2, ne + 1
     end
   end
+  if scc.param("fastest", 0) > 0 then  -- the fastest particles at the end: where is the motion?
+    local v, x, plug = scene:field("velocity", "fluid"), scene:field("position", "fluid"), scene:field("plug", "fluid")
+    local idx = {}
+    for i = 1, #v do idx[i] = i end
+    table.sort(idx, function(a, b) return v[a][1] ^ 2 + v[a][2] ^ 2 > v[b][1] ^ 2 + v[b][2] ^ 2 end)
+    for k = 1, math.min(scc.param("fastest", 0), #idx) do
+      local i = idx[k]
+      print(string.format("    fastest: x %7.1f mm  y %6.1f mm  u (%.2e, %.2e) m/s  plug %d", 1e3 * x[i][1], 1e3 * x[i][2], v[i][1], v[i][2], plug[i]))
+    end
+  end
   if scc.param("profile", 0) ~= 0 then
     for _, c in ipairs(cols) do
       print(string.format("    x %7.1f mm  h %6.1f mm  lubrication %6.1f mm", 1e3 * c.x, 1e3 * c.h, 1e3 * lubrication_h(math.max(xf - c.x, 0), alpha)))

@@ -45,6 +45,8 @@ namespace scc {
 namespace {
 constexpr double plug_link = 1.5;  // l0: two unyielded particles closer than this are one plug
 constexpr double plug_wall = 1.2;  // l0: a plug member this close to a fixed no-slip wall particle sticks
+constexpr double pocket_share = 0.75;  // of a particle's links unyielded: it is in a pocket
+constexpr int pocket_passes = 3;
 constexpr std::int32_t candidate = -2;  // Scene::Impl::plug_unyielded
 }  // namespace
 
@@ -59,6 +61,39 @@ void Scene::Impl::mark_unyielded() {
     p.predictor_shear_rate[i] = st.shear_rate;
     st.shear_strain = p.shear_strain[i];
     if (rheology::evaluate(materials[p.material[i]].law, st).branch == rheology::Branch::preyield) p.plug[i] = candidate;
+  }
+  // Pockets: yielded fluid enclosed by unyielded fluid cannot flow; left out of the plugs, it is
+  // squeezed by the PPE between plugs that do not move and rattles (2-3 cm/s at the bed of the
+  // inclined-plane deposit). A plug material's particle with at least pocket_share of its links
+  // (fluid and no-slip wall particles within plug_link; a fixed wall counts as unyielded) unyielded
+  // becomes unyielded; pocket_passes passes fill pockets a few particles wide from their rims. A
+  // particle at the edge of a plug over a sheared layer, or in the first row of a sheared layer on
+  // the bed, has about half its links unyielded and stays yielded.
+  const double link2 = plug_link * plug_link * def.spacing * def.spacing;
+  std::vector<std::uint8_t> fill(p.size());
+  for (int pass = 0; pass < pocket_passes; ++pass) {
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < n; ++i) {
+      fill[i] = 0;
+      if (p.plug[i] == candidate || p.kind[i] != ParticleKind::fluid || p.body[i] >= 0 || !plug_material[p.material[i]])
+        continue;
+      int links = 0, unyielded = 0;
+      for (auto j : nbr.near(i)) {
+        if (p.kind[j] == ParticleKind::dummy || domain.delta(p.position[i], p.position[j]).squaredNorm() >= link2) continue;
+        if (p.kind[j] == ParticleKind::wall) {  // a fixed no-slip wall is a plug at rest
+          const WallState& w = walls[p.wall[j]];
+          if (!p.active[j] || w.def.slip != WallSlip::no_slip) continue;
+          ++links;
+          unyielded += !w.motion;
+          continue;
+        }
+        ++links;
+        unyielded += p.plug[j] == candidate;
+      }
+      fill[i] = links > 0 && unyielded >= pocket_share * links;
+    }
+    for (long i = 0; i < n; ++i)
+      if (fill[i]) p.plug[i] = candidate;
   }
 }
 
