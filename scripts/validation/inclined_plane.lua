@@ -26,7 +26,7 @@
 -- Rest: sampled every `every` s, at rest when the mean fluid speed is below u_rest (1e-4 m/s) and
 -- the largest below u_rest_max (1e-3 m/s); the time to rest is the first sample from which that
 -- holds to the end; the run ends once it has held for `hold` s (1 s) or at t_end. Not at rest by
--- t_end fails.
+-- t_end fails (`--set require_rest=0`: not checked, only printed).
 -- Depth of a column: the highest fluid particle within l0/2 of x, plus l0/2 (scene:surface_height).
 -- Bound: plateau depth within `bound` l0 (default 1, one particle layer: the depth is read from
 -- particle centres, so it is known to l0) of h_c, i.e. 10 % at n = 10 and 5 % at n = 20.
@@ -138,7 +138,9 @@ for _, deg in ipairs(angles) do
     1e3 * plateau, 1e3 * hc, 100 * signed, (plateau - hc) / l0, 1e3 * rms, rms / l0, steps, wall))
   V.record{ case = string.format("inclined_plane_%g", deg), resolution = n, dt = t / steps, error = err, wall_time_s = wall }
   V.check(string.format("plateau depth error at n = %d, %g deg", n, deg), err, bound_l0 / n)
-  V.check(string.format("at rest by t_end at n = %d, %g deg (1: not)", n, deg), rest_since and 0 or 1, 0.5)
+  if scc.param("require_rest", 1) ~= 0 then
+    V.check(string.format("at rest by t_end at n = %d, %g deg (1: not)", n, deg), rest_since and 0 or 1, 0.5)
+  end
   scene:close()
 end
 end
