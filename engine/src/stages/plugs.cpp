@@ -1,7 +1,9 @@
 // Stage: plugs, the rigid-region projection of unyielded yield-stress fluid (scene parameter
 // `yield_projection`; docs/rheology.md, "Does an unyielded region stay at rest?", issue 10).
 //   mark_unyielded (after the implicit viscous step): reads position, u_star, material, body;
-//     writes plug (derived): -2 for a candidate, -1 otherwise.
+//     writes predictor_shear_rate (state: the next step's law of these materials reads it,
+//     plug_rate = "predictor") and plug (derived): -2 for a candidate (the PPE then takes its
+//     velocity without pressure as u^n + dt (g + f), stages/pressure.cpp), -1 otherwise.
 //   project_plugs (after the correction and its guards, before the rigid bodies): reads position,
 //     plug, density and the walls; writes plug (the plug id), velocity and position (state).
 //
@@ -16,7 +18,9 @@
 //   1. Unyielded: fluid of a material with a yield stress (Bingham, tau_y > 0; plug_material),
 //      not in a rigid body, whose law is on its pre-yield branch at gamma_dot(u*) (the rheology
 //      stage's corrected gradient applied to u*): gamma_dot(u*) < gamma_dot_c = tau_y/(eta_0 - eta_p),
-//      i.e. the stress of the pre-yield line below the yield stress.
+//      i.e. the stress of the pre-yield line below the yield stress. Pockets: a particle with at
+//      least pocket_share (3/4) of its links unyielded (fixed no-slip wall particles count as
+//      unyielded) joins, pocket_passes (3) times.
 //   2. Plugs: the connected sets of unyielded particles, linked by pairs closer than plug_link
 //      (1.5 l0, the first shell of a lattice and its diagonals, at the positions after the
 //      correction; minimum image on periodic axes).
