@@ -44,11 +44,11 @@ void Scene::Impl::free_surface() {
     // fluid within re_laplacian, in the full list if not among them (up to the first it finds).
     for (auto j : nbr.near(i)) {
       if (bar_particle(j)) continue;  // the bar's share comes from its geometry (below)
-      const double d = domain.delta(p.r_star[i], p.r_star[j]).norm();
+      const Vec3 rij = domain.delta(p.r_star[i], p.r_star[j]);
+      const double d = rij.norm();
       const double w = weight(d, re);
       if (w > 0) { nd += w; ++cnt; }
-      if (!fluid_near && p.kind[j] == ParticleKind::fluid && d < re_l &&
-          !occluded(i, j, domain.delta(p.r_star[i], p.r_star[j])))
+      if (!fluid_near && p.kind[j] == ParticleKind::fluid && d < re_l && !occluded(i, j, rij))
         fluid_near = true;  // fluid in front of this wall particle
     }
     if (!fluid_near)

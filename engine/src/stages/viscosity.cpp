@@ -94,7 +94,8 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
       if (!grad_old.empty()) rhs -= grad_old[i];
       int diag_at = -1;
       for (auto j : nbr.of(i)) {
-        const double w = weight(domain.delta(p.position[i], p.position[j]).norm(), re);
+        const Vec3 rij = domain.delta(p.position[i], p.position[j]);
+        const double w = weight(rij.norm(), re);
         if (unknown[j] >= 0) {
           if (w == 0) continue;
           if (diag_at < 0 && j > i) diag_at = at++;  // keep column indices sorted
@@ -109,8 +110,8 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
           val[at] = -a;
           ++at;
         } else if (w > 0 && is_boundary(p.kind[j]) && walls[p.wall[j]].def.slip == WallSlip::no_slip &&
-                   !bar_particle(j) && !occluded(i, j, domain.delta(p.position[i], p.position[j]))) {
-          const double a = c * eta_i * w * noslip_beta(i, j, domain.delta(p.position[i], p.position[j]));
+                   !bar_particle(j) && !occluded(i, j, rij)) {
+          const double a = c * eta_i * w * noslip_beta(i, j, rij);
           diag += a;
           rhs += a * p.velocity[j];
         }
