@@ -1,59 +1,8 @@
 #!/usr/bin/env bash
-# Validation error against run time for several linear-solver tolerances (issue 13, target 5):
-# every validation of docs/validation.md run with `--scene solver_tolerance=TOL` (both solves),
-# 1 thread, the rows of each tolerance written to results/tolerance/TOL.csv, then one table:
-# case, resolution, and for each tolerance the error and the wall time.
+# Validation error against run time for several linear-solver tolerances: scripts/studies/sweep.sh
+# on the option solver_tolerance (both solves).
 #   scripts/studies/tolerance.sh [TOL ...]        (default 1e-8 1e-6 1e-4; from the repository root)
 #   SCC_TOL_QUICK=1: leave out the slow cases (hydrostatic 3D, Bingham n = 40, settling)
 set -euo pipefail
-tols=("$@")
-[ ${#tols[@]} -eq 0 ] && tols=(1e-8 1e-6 1e-4)
-bin=${SCCFLOW:-build/sccflow}
-out=results/tolerance
-mkdir -p "$out"
-runs=("hydrostatic" "poiseuille" "bingham_poiseuille" "viscous_stability" "slip_channel")
-if [ -z "${SCC_TOL_QUICK:-}" ]; then
-  runs+=("hydrostatic --set dim=3" "bingham_poiseuille --set n=40" "settling")
-fi
-for tol in "${tols[@]}"; do
-  csv="$out/$tol.csv"
-  rm -f "$csv"
-  for r in "${runs[@]}"; do
-    read -r name rest <<<"$r"
-    echo "== tolerance $tol: $name $rest" >&2
-    # shellcheck disable=SC2086
-    SCC_VALIDATION_CSV="$csv" "$bin" "scripts/validation/$name.lua" $rest --threads 1 --quiet \
-      --scene solver_tolerance="$tol" --out "$out/out" >"$out/$tol.$name.log" 2>&1 ||
-      echo "   (a check failed: see $out/$tol.$name.log)" >&2
-  done
-done
-/usr/bin/env lua5.4 - "$out" "${tols[@]}" <<'LUA'
-local dir = arg[1]
-local tols, rows, order = {}, {}, {}
-for i = 2, #arg do tols[#tols + 1] = arg[i] end
-for _, tol in ipairs(tols) do
-  local f = io.open(dir .. "/" .. tol .. ".csv")
-  if f then
-    local header = f:read("l")
-    for line in f:lines() do
-      local c = {}
-      for v in line:gmatch("[^,]+") do c[#c + 1] = v end
-      local key = c[1] .. " " .. c[2]
-      if not rows[key] then rows[key] = {}; order[#order + 1] = key end
-      rows[key][tol] = { err = tonumber(c[4]), wall = tonumber(c[5]) }
-    end
-    f:close()
-  end
-end
-local head = ("%-34s"):format("case resolution")
-for _, tol in ipairs(tols) do head = head .. ("| %-8s error  wall(s) "):format(tol) end
-print(head)
-for _, key in ipairs(order) do
-  local line = ("%-34s"):format(key)
-  for _, tol in ipairs(tols) do
-    local r = rows[key][tol]
-    line = line .. (r and ("|  %12.4f %8.1f "):format(r.err, r.wall) or "|           --       -- ")
-  end
-  print(line)
-end
-LUA
+[ $# -eq 0 ] && set -- 1e-8 1e-6 1e-4
+exec "$(dirname "$0")/sweep.sh" solver_tolerance "$@"
