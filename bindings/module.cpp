@@ -1,8 +1,10 @@
 // luaopen_scc: the module table of `require "scc"`.
 //   scc.version, scc.scene{...}, scc.materials, scc.geometry, scc.param(name, default),
-//   scc.output_dir([name]), scc.clock(); scc.test, scc.expect, scc.run_tests (bindings/lua/test.lua)
+//   scc.param_list(name, default), scc.output_dir([name]), scc.clock(); scc.test, scc.expect,
+//   scc.run_tests (bindings/lua/test.lua)
 #include <lua.hpp>
 
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -65,6 +67,77 @@ int l_param(lua_State* L) {
   value_error(L, fname, name, what, 4);
 }
 
+// Appends the numbers of the comma-separated text `s` to the table at the top of the stack (`*n`
+// counts them). Empty and blank items are skipped; any other item must parse as a Lua number
+// (lua_stringtonumber, as tonumber: "5", "0.002", "1e-3"), or "<fname>: <key>: item <k>: expected
+// a number, got "<item>"" is raised, k counting the comma-separated fields from 1.
+void append_list_items(lua_State* L, const char* fname, const char* key, const char* s, lua_Integer* n) {
+  for (int item = 1;; ++item) {
+    const char* end = std::strchr(s, ',');
+    std::size_t len = end ? static_cast<std::size_t>(end - s) : std::strlen(s);
+    bool blank = true;
+    for (std::size_t i = 0; i < len && blank; ++i) blank = std::isspace(static_cast<unsigned char>(s[i])) != 0;
+    if (!blank) {
+      lua_pushlstring(L, s, len);
+      if (lua_stringtonumber(L, lua_tostring(L, -1)) == 0) {
+        char what[160];
+        std::snprintf(what, sizeof what, "%s: item %d", key, item);
+        value_error(L, fname, what, "a number", -1);
+      }
+      lua_rawseti(L, -3, ++*n);
+      lua_pop(L, 1);
+    }
+    if (!end) break;
+    s = end + 1;
+  }
+}
+
+// scc.param_list(name [, default]): a list of numbers as a new Lua array, from params[name] (the
+// --set value: "0.001,0.002,0.004", or one number) or else from `default` (a string "a,b,c", a
+// table of numbers, or one number); nil when neither is given. An item that is not a number
+// raises "scc.param_list: <name>: item <k>: expected a number, got "<item>"" ("<name> (default)"
+// when the default holds it).
+int l_param_list(lua_State* L) {
+  const char* fname = "scc.param_list";
+  if (lua_type(L, 1) != LUA_TSTRING) type_error(L, fname, "name", "a string", 1);
+  const char* name = lua_tostring(L, 1);
+  lua_settop(L, 2);
+  if (lua_getglobal(L, "params") == LUA_TTABLE) lua_getfield(L, -1, name);
+  else lua_pushnil(L);
+  // 1 name, 2 default, 3 params, 4 params[name]
+  int src = lua_isnil(L, 4) ? 2 : 4;
+  char key[128];
+  std::snprintf(key, sizeof key, src == 2 ? "%.100s (default)" : "%.100s", name);
+  int t = lua_type(L, src);
+  if (t == LUA_TNIL) {
+    lua_pushnil(L);
+    return 1;
+  }
+  lua_newtable(L);  // 5: the list
+  lua_Integer n = 0;
+  if (t == LUA_TNUMBER) {
+    lua_pushvalue(L, src);
+    lua_rawseti(L, 5, ++n);
+  } else if (t == LUA_TSTRING) {
+    append_list_items(L, fname, key, lua_tostring(L, src), &n);
+  } else if (t == LUA_TTABLE) {
+    lua_Integer len = static_cast<lua_Integer>(lua_rawlen(L, src));
+    for (lua_Integer i = 1; i <= len; ++i) {
+      int it = lua_rawgeti(L, src, i);
+      if (!(it == LUA_TNUMBER || (it == LUA_TSTRING && lua_stringtonumber(L, lua_tostring(L, -1)) != 0))) {
+        char what[160];
+        std::snprintf(what, sizeof what, "%s: item %lld", key, static_cast<long long>(i));
+        value_error(L, fname, what, "a number", -1);
+      }
+      lua_rawseti(L, 5, ++n);
+      if (it == LUA_TSTRING) lua_pop(L, 1);  // the string under its number
+    }
+  } else {
+    value_error(L, fname, key, "a comma-separated list of numbers (a string, a table or a number)", src);
+  }
+  return 1;
+}
+
 // scc.output_dir([name]): the output directory (sccflow --out, default "out"), created if missing;
 // with a name, the path of that file inside it.
 int l_output_dir(lua_State* L) {
@@ -118,6 +191,8 @@ extern "C" LUAMOD_API int luaopen_scc(lua_State* L) {
   lua_setfield(L, -2, "geometry");
   lua_pushcfunction(L, scc::lua::l_param);
   lua_setfield(L, -2, "param");
+  lua_pushcfunction(L, scc::lua::l_param_list);
+  lua_setfield(L, -2, "param_list");
   lua_pushcfunction(L, scc::lua::l_output_dir);
   lua_setfield(L, -2, "output_dir");
   lua_pushcfunction(L, scc::lua::l_clock);

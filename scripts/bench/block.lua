@@ -6,13 +6,8 @@
 --   sccflow scripts/bench/block.lua [--set sizes=10000,50000 --set threads=1,2 --set steps=10]
 local scc = require "scc"
 
-local function list(s, default)
-  local out = {}
-  for v in tostring(s or default):gmatch("[^,]+") do out[#out + 1] = tonumber(v) end
-  return out
-end
-local sizes = list(params and params.sizes, "10000,50000,200000")
-local threads = list(params and params.threads, "1,2")
+local sizes = scc.param_list("sizes", "10000,50000,200000")
+local threads = scc.param_list("threads", "1,2")
 local steps = scc.param("steps", 10)
 local solver = scc.param("solver", "cg")
 local l0 = 0.01

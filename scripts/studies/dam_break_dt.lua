@@ -9,8 +9,8 @@ local scc = require "scc"
 local g = scc.geometry
 local l0 = scc.param("l0", 0.005)
 local eta = scc.param("eta", 10)
-for dt in tostring(scc.param("dts", "0.00025,0.0005,0.001,0.002")):gmatch("[^,]+") do
-  local scene = scc.scene{ dim = 2, spacing = l0, dt_max = tonumber(dt), courant = 0.9, threads = 1,
+for _, dt in ipairs(scc.param_list("dts", "0.00025,0.0005,0.001,0.002")) do
+  local scene = scc.scene{ dim = 2, spacing = l0, dt_max = dt, courant = 0.9, threads = 1,
                            collision_distance = scc.param("cd", 0.8), collision_restitution = scc.param("e", 0.2), density_weight = scc.param("gamma", 0.01),
                            guard_time = scc.param("gt", nil) }
   local tank = g.open_box{ min = { 0, 0 }, max = { 0.4, 0.3 } }

@@ -7,13 +7,8 @@
 local scc = require "scc"
 local lbox = require "scc.lbox"
 
-local function list(s)
-  local out = {}
-  for v in tostring(s):gmatch("[^,]+") do out[#out + 1] = tonumber(v) end
-  return out
-end
-local dts = list(scc.param("dts", "0.0005,0.001,0.002,0.004,0.008"))
-local times = list(scc.param("times", "1,2,5,10,20"))
+local dts = scc.param_list("dts", "0.0005,0.001,0.002,0.004,0.008")
+local times = scc.param_list("times", "1,2,5,10,20")
 local spacing = scc.param("spacing", 0.01)
 local courant = scc.param("courant", 0.2)
 

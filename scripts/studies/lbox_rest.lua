@@ -11,13 +11,8 @@
 local scc = require "scc"
 local lbox = require "scc.lbox"
 
-local function list(s)
-  local out = {}
-  for v in tostring(s):gmatch("[^,]+") do out[#out + 1] = tonumber(v) end
-  return out
-end
-local dts = list(scc.param("dts", "0.0005,0.002,0.008"))
-local times = list(scc.param("times", "0.2,1,3"))
+local dts = scc.param_list("dts", "0.0005,0.002,0.008")
+local times = scc.param_list("times", "0.2,1,3")
 local spacing = scc.param("spacing", 0.02)
 
 local function mean(t)

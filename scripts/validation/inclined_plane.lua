@@ -45,13 +45,8 @@ local dt_max = scc.param("dt_max", 2e-3)
 local every = scc.param("every", 0.25)
 local projection = scc.param("projection", 1) ~= 0
 local bound_l0 = scc.param("bound", 1.0)
-local function list(key, default)
-  local out = {}
-  for a in tostring(scc.param(key, default)):gmatch("[^,]+") do out[#out + 1] = tonumber(a) end
-  return out
-end
-local angles = list("angles", "20,30,45")
-local resolutions = list("resolutions", scc.param("n", "10"))
+local angles = scc.param_list("angles", "20,30,45")
+local resolutions = scc.param_list("resolutions", scc.param("n", "10"))
 
 local function lubrication_x(h, alpha) -- distance behind the front at which the deposit is h deep
   return -(h + hc * math.log(1 - h / hc)) / math.tan(alpha)
