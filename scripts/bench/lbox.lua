@@ -15,11 +15,9 @@ local spacing = scc.param("spacing", 0.01)
 local steps = scc.param("steps", 10)
 local warm = scc.param("warm", 0)
 local threads = scc.param("threads", 2)
-local m = scc.materials.table4("concrete_1")
-m.name, m.density = "concrete_1", 2300
+local m, wall_slip, restraint = lbox.paper_concrete(1)
 local opts = { dt_max = 2e-3, threads = threads }
-local scene, info = lbox.build(m, { spacing = spacing, wall_slip = { tau_sy = 148, eta_s = 4.36 },
-                                    restraint = { a = 1090, b = 1180, gamma_f = 0.76 }, scene = opts })
+local scene, info = lbox.build(m, { spacing = spacing, wall_slip = wall_slip, restraint = restraint, scene = opts })
 local c = scene:count()
 scene:step()  -- initialisation and the first neighbour build, not timed
 local checkpoint = scc.param("checkpoint", "")

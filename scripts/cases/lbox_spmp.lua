@@ -18,26 +18,17 @@ local out = scc.param("output", scc.output_dir("lbox_spmp_" .. series .. ".h5"))
 local checkpoint = scc.param("checkpoint", "")
 local checkpoint_every = scc.param("checkpoint_every", 1.0)   -- s
 
--- Table 4 (VGM, slip, restraint) and Table 2 (density) of the series.
-local row = series == 1 and "concrete_1" or "concrete_2"
-local density = series == 1 and 2300 or 1876
-local material = scc.materials.table4(row)
-material.name = "concrete_" .. series
-material.density = density
+-- Table 4 (VGM, slip, restraint) and Table 2 (density) of the series (lbox.paper_concrete).
+local material, wall_slip, restraint = lbox.paper_concrete(series)
 -- The VGM readings the paper leaves open (docs/rheology.md, "Readings"), Table 4's row keeps the
 -- law's defaults: --set preyield_angle=undecayed|decayed, branch_test=shear_rate|stress,
 -- cohesion=kept|dropped.
 for _, k in ipairs{ "preyield_angle", "branch_test", "cohesion" } do material[k] = scc.param(k, material[k]) end
-local consts = { -- Table 4: slip (eta_s, tau_sy), restraint (a, b) and gamma_f
-  [1] = { eta_s = 4.36, tau_sy = 148, a = 1090, b = 1180, gamma_f = 0.76 },
-  [2] = { eta_s = 4.36, tau_sy = 145, a = 1100, b = 1200, gamma_f = 0.38 },
-}
-local c = consts[series] or error("series: expected 1 or 2, got " .. tostring(series))
 
 local scene, info = lbox.build(material, {
   spacing = spacing,
-  wall_slip = { tau_sy = c.tau_sy, eta_s = c.eta_s },
-  restraint = { a = c.a, b = c.b, gamma_f = c.gamma_f },
+  wall_slip = wall_slip,
+  restraint = restraint,
   scene = { dt_max = scc.param("dt_max", 2e-3), courant = scc.param("courant", 0.2), threads = scc.param("threads", 0),
             solver_tolerance = scc.param("tolerance", 1e-6), pressure_solver = scc.param("pressure_solver", "cg"),
             viscosity_solver = scc.param("viscosity_solver", "cg") },

@@ -19,20 +19,13 @@ local t_flow = scc.param("t_flow", 30)          -- s after the gate opens, upper
 local out = scc.param("output", scc.output_dir("lbox_staged_" .. series .. ".h5"))
 if gate ~= "lift" and gate ~= "remove" then error("gate: expected \"lift\" or \"remove\", got " .. tostring(gate)) end
 
-local row = series == 1 and "concrete_1" or "concrete_2"
-local material = scc.materials.table4(row)
-material.name = "concrete_" .. series
-material.density = series == 1 and 2300 or 1876
-local consts = {
-  [1] = { eta_s = 4.36, tau_sy = 148, a = 1090, b = 1180, gamma_f = 0.76 },
-  [2] = { eta_s = 4.36, tau_sy = 145, a = 1100, b = 1200, gamma_f = 0.38 },
-}
-local c = consts[series] or error("series: expected 1 or 2, got " .. tostring(series))
+-- Table 4 (VGM, slip, restraint) and Table 2 (density) of the series (lbox.paper_concrete).
+local material, wall_slip, restraint = lbox.paper_concrete(series)
 
 local scene, info = lbox.build(material, {
   dim = dim, spacing = spacing,
-  wall_slip = { tau_sy = c.tau_sy, eta_s = c.eta_s },
-  restraint = { a = c.a, b = c.b, gamma_f = c.gamma_f },
+  wall_slip = wall_slip,
+  restraint = restraint,
   -- "remove": the gate never moves; it is taken out between the stages
   gate_start = gate == "lift" and rest or 1e30,
   scene = { dt_max = scc.param("dt_max", 2e-3), threads = scc.param("threads", 0) },

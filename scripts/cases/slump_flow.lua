@@ -6,6 +6,7 @@
 -- The paper withholds its measured SL, SF and t500 (Table 2) as an independent check.
 --   sccflow scripts/cases/slump_flow.lua --set series=2 --set spacing=0.01
 local scc = require "scc"
+local lbox = require "scc.lbox"  -- for lbox.paper_concrete
 
 local series = scc.param("series", 1)
 local spacing = scc.param("spacing", 0.02)        -- m
@@ -15,14 +16,13 @@ local plate = scc.param("plate", 0.8)             -- m, square base plate
 local rim = scc.param("rim", 0.05)                -- m, height of the plate's rim walls
 local h_cone, r_base, r_top = 0.3, 0.1, 0.05      -- m
 
-local row = series == 1 and "concrete_1" or "concrete_2"
-local material = scc.materials.table4(row)
-material.name, material.density = row, (series == 1 and 2300 or 1876)
+-- Table 4 (VGM, wall slip) and Table 2 (density) of the series; the plate and the cone take the
+-- wall slip (Eq. 18).
+local material, slip = lbox.paper_concrete(series)
 -- The VGM readings the paper leaves open (docs/rheology.md, "Readings"), Table 4's row keeps the
 -- law's defaults: --set preyield_angle=undecayed|decayed, branch_test=shear_rate|stress,
 -- cohesion=kept|dropped.
 for _, k in ipairs{ "preyield_angle", "branch_test", "cohesion" } do material[k] = scc.param(k, material[k]) end
-local slip = series == 1 and { tau_sy = 148, eta_s = 4.36 } or { tau_sy = 145, eta_s = 4.36 }
 
 local c = plate / 2
 local scene = scc.scene{ dim = 3, spacing = spacing, dt_max = scc.param("dt_max", 2e-3) }

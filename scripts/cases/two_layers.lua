@@ -8,6 +8,7 @@
 -- first one's top (mixing at the interface).
 local scc = require "scc"
 local casting = require "scc.casting"
+local lbox = require "scc.lbox"  -- for lbox.paper_concrete
 local g = scc.geometry
 
 local dim = scc.param("dim", 2)
@@ -26,9 +27,8 @@ local up = dim == 3 and 3 or 2
 local scene = scc.scene{ dim = dim, spacing = l0, dt_max = scc.param("dt_max", 2e-3), threads = scc.param("threads", 0) }
 local form = dim == 3 and g.open_box{ min = { 0, 0, 0 }, max = { length, thickness, height } }
                        or g.open_box{ min = { 0, 0 }, max = { length, height } }
-scene:walls(form, { name = "form", slip = { tau_sy = 148, eta_s = 4.36 } })
-local concrete = scc.materials.table4("concrete_1")
-concrete.density = 2300
+local concrete, wall_slip = lbox.paper_concrete(1)  -- Table 4 (VGM, wall slip), Table 2 (density)
+scene:walls(form, { name = "form", slip = wall_slip })
 concrete.name = "layer_1"
 scene:material(concrete)
 concrete.name = "layer_2"

@@ -10,6 +10,7 @@
 -- lattice points held concrete), the fill level along the wall over time and the unfilled volume at the end.
 local scc = require "scc"
 local casting = require "scc.casting"
+local lbox = require "scc.lbox"  -- for lbox.paper_concrete
 local g = scc.geometry
 
 local l0 = scc.param("spacing", 0.025)          -- m
@@ -32,7 +33,9 @@ local L, T, H = 1.0, 0.2, 0.6                   -- m: length (x), thickness (y),
 
 local scene = scc.scene{ dim = 3, spacing = l0, dt_max = scc.param("dt_max", 2e-3), threads = scc.param("threads", 0) }
 local form = g.open_box{ min = { 0, 0, 0 }, max = { L, T, H } }
-scene:walls(form, { name = "form", slip = { tau_sy = 148, eta_s = 4.36 } })
+-- concrete No. 1: Table 4 (VGM, wall slip, rebar restraint), Table 2 (density)
+local concrete, wall_slip, restraint = lbox.paper_concrete(1)
+scene:walls(form, { name = "form", slip = wall_slip })
 
 -- The cage: vertical bars on both faces (centres cover + d/2 from the faces), horizontal bars along
 -- x just inside them (cover + 3 d/2), from bar_step / 2 up.
@@ -54,11 +57,8 @@ end
 -- particles whose no-slip coupling reaches 2-3 l0, and with the pre-yield viscosity it held the
 -- stream falling 1.6 l0 from the top bars until the concrete stood up to the exit (docs/casting.md).
 local bar_slip = scc.param("bar_slip", "form")   -- "form" or "none" (no-slip bars)
-scene:rebars(bars, { name = "cage", slip = bar_slip == "form" and { tau_sy = 148, eta_s = 4.36 } or nil,
-                     restraint = { a = 1090, b = 1180, gamma_f = 0.76 } })
-local concrete = scc.materials.table4("concrete_1")
+scene:rebars(bars, { name = "cage", slip = bar_slip == "form" and wall_slip or nil, restraint = restraint })
 concrete.name = "concrete"
-concrete.density = 2300
 scene:material(concrete)
 
 -- The form's volume to pour: its lattice points less those in the bars.

@@ -49,6 +49,29 @@ local function merged(opts)
   return o
 end
 
+-- The paper's concrete No. `series` (1: crushed stone, 2: LCA) for SPMP, as three new tables (the
+-- caller may change them):
+--   material   scc.materials.table4("concrete_<series>") with name = "concrete_<series>" and
+--              density; the VGM constants are the engine's Table 4 row (vgm_table4)
+--   wall_slip  {tau_sy =, eta_s =} of Eq. 18, for lbox.build's wall_slip or a wall's slip
+--   restraint  {a =, b =, gamma_f =} of Eq. 17: scc.materials.restraint (the engine's Table 4 row,
+--              rebar_restraint_table)
+-- The numbers the engine does not hold, from the paper's tables (../shared/reference/tables/):
+--   density    Table 2, concrete_density_kg_m3: 2300 (No. 1), 1876 (No. 2) kg/m^3
+--   tau_sy     Table 4, tau_sy_pa: 148 (No. 1), 145 (No. 2) Pa
+--   eta_s      Table 4, eta_s_pa_s: 4.36 Pa s (both)
+local PAPER_CONCRETE = {
+  [1] = { row = "concrete_1", density = 2300, tau_sy = 148, eta_s = 4.36 },
+  [2] = { row = "concrete_2", density = 1876, tau_sy = 145, eta_s = 4.36 },
+}
+function M.paper_concrete(series)
+  local c = PAPER_CONCRETE[series]
+  if not c then error("lbox.paper_concrete: series: expected 1 or 2, got " .. tostring(series), 2) end
+  local material = scc.materials.table4(c.row)
+  material.name, material.density = c.row, c.density
+  return material, { tau_sy = c.tau_sy, eta_s = c.eta_s }, scc.materials.restraint(c.row)
+end
+
 -- Builds the scene: walls, gate, rebars, and `material` filling the vertical room.
 -- Returns scene and a table with the geometry and the probes. With opts.fill = function(scene,
 -- region, lattice_opts) -> count, that function fills the vertical room instead (two-phase

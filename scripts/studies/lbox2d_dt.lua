@@ -13,14 +13,13 @@ local spacing = scc.param("spacing", 0.01)
 local courant = scc.param("courant", 0.2)
 
 local function one(dt)
-  local m = scc.materials.table4("concrete_1")
-  m.name, m.density = "concrete_1", 2300
+  local m, wall_slip, restraint = lbox.paper_concrete(1)
   local eta = scc.param("newtonian", 0)  -- > 0: a Newtonian fluid of this viscosity (Pa s) instead
-  if eta > 0 then m = { name = "newtonian", density = 2300, model = "newtonian", viscosity = eta } end
+  if eta > 0 then m = { name = "newtonian", density = m.density, model = "newtonian", viscosity = eta } end
   local scene_opts = { dt_max = dt, courant = courant, threads = 1 }
   local scene, info = lbox.build(m, { dim = 2, spacing = spacing,
-    wall_slip = scc.param("slip", 1) ~= 0 and { tau_sy = 148, eta_s = 4.36 } or nil,
-    restraint = scc.param("restraint", 1) ~= 0 and { a = 1090, b = 1180, gamma_f = 0.76 } or nil,
+    wall_slip = scc.param("slip", 1) ~= 0 and wall_slip or nil,
+    restraint = scc.param("restraint", 1) ~= 0 and restraint or nil,
     gate_time = scc.param("gate_time", 2.5), scene = scene_opts })
   local rows, wall, steps, itv, itp = {}, 0, 0, 0, 0
   for _, t in ipairs(times) do

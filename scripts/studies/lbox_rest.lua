@@ -24,10 +24,8 @@ end
 print(("2D L-box, concrete No. 1 at rest behind the closed gate, l0 = %g mm"):format(spacing * 1000))
 print("dt(ms)   t(s)  mean gdot(1/s)  mean strain  mean |u|(m/s)  max |u|(m/s)")
 for _, dt in ipairs(dts) do
-  local m = scc.materials.table4("concrete_1")
-  m.name, m.density = "concrete_1", 2300
-  local scene = lbox.build(m, { dim = 2, spacing = spacing, gate_start = 1e9,
-    wall_slip = { tau_sy = 148, eta_s = 4.36 }, restraint = { a = 1090, b = 1180, gamma_f = 0.76 },
+  local m, wall_slip, restraint = lbox.paper_concrete(1)
+  local scene = lbox.build(m, { dim = 2, spacing = spacing, gate_start = 1e9, wall_slip = wall_slip, restraint = restraint,
     scene = { dt_max = dt, courant = 0.2, threads = 1 } })
   scene:run{ t_end = dt, progress = false }
   local x, pr = scene:field("position", "fluid"), scene:field("pressure", "fluid")

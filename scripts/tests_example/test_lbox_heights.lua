@@ -16,19 +16,15 @@ local lbox = require "scc.lbox"
 
 local l0 = scc.param("spacing", 0.02)  -- m
 local t_end = scc.param("t_end", 3)    -- s
-local mixes = {  -- Table 4 of the paper (density: Table 2)
-  { row = "concrete_1", density = 2300, tau_sy = 148, a = 1090, b = 1180, gamma_f = 0.76 },
-  { row = "concrete_2", density = 1876, tau_sy = 145, a = 1100, b = 1200, gamma_f = 0.38 },
-}
+-- The paper's concretes No. 1 and No. 2: Table 4 (VGM, wall slip, restraint), Table 2 (density).
+local mixes = { { row = "concrete_1", series = 1 }, { row = "concrete_2", series = 2 } }
 
 -- Runs the L-box once per mix; later tests of the same mix reuse the result.
 local runs = {}
 local function run(mix)
   if runs[mix.row] then return runs[mix.row] end
-  local m = scc.materials.table4(mix.row)
-  m.name, m.density = mix.row, mix.density
-  local scene, info = lbox.build(m, { dim = 2, spacing = l0, wall_slip = { tau_sy = mix.tau_sy, eta_s = 4.36 },
-                                      restraint = { a = mix.a, b = mix.b, gamma_f = mix.gamma_f },
+  local m, wall_slip, restraint = lbox.paper_concrete(mix.series)
+  local scene, info = lbox.build(m, { dim = 2, spacing = l0, wall_slip = wall_slip, restraint = restraint,
                                       scene = { dt_max = 2e-3 } })
   local result = scene:run{ t_end = t_end }
   local r = { scene = scene, info = info, result = result, h = lbox.heights(scene, info),

@@ -8,11 +8,9 @@ local lbox = require "scc.lbox"
 local E = scc.expect
 
 scc.test("concrete behind the closed gate holds its hydrostatic pressure and stays at rest", function()
-  local m = scc.materials.table4("concrete_1")
-  m.name, m.density = "concrete_1", 2300
+  local m, wall_slip, restraint = lbox.paper_concrete(1)
   local l0 = 0.02
-  local scene = lbox.build(m, { dim = 2, spacing = l0, gate_start = 1e9,
-    wall_slip = { tau_sy = 148, eta_s = 4.36 }, restraint = { a = 1090, b = 1180, gamma_f = 0.76 },
+  local scene = lbox.build(m, { dim = 2, spacing = l0, gate_start = 1e9, wall_slip = wall_slip, restraint = restraint,
     scene = { dt_max = 2e-3, threads = 1 } })
   scene:run{ t_end = 2e-3, progress = false }
   local x, pr = scene:field("position", "fluid"), scene:field("pressure", "fluid")
