@@ -278,6 +278,11 @@ int scene_run(lua_State* L) {
   set_number(L, "t_other", r.t_other);
   set_integer(L, "checkpoints", r.checkpoints);
   if (!std::isnan(r.steady_since)) set_number(L, "steady_since", r.steady_since);
+  if (!std::isnan(r.still_since)) {
+    set_number(L, "still_since", r.still_since);
+    set_number(L, "still_displacement", r.still_displacement);
+    set_number(L, "still_yielded", r.still_yielded);
+  }
   if (!r.steady_rates.empty()) {
     lua_createtable(L, static_cast<int>(r.steady_rates.size()), 0);
     for (std::size_t k = 0; k < r.steady_rates.size(); ++k) {

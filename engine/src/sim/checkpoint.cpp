@@ -226,6 +226,7 @@ void Scene::Impl::write_checkpoint(const std::string& path) const {
       io::h5::write_attribute(r, "last_probe", run.last_probe, tmp);
       io::h5::write_attribute(r, "next_checkpoint", run.next_checkpoint, tmp);
       io::h5::write_attribute(r, "wall_before", run.wall_before, tmp);
+      io::h5::write_attribute(r, "still_anchor", run.still_anchor, tmp);
       std::string params;
       for (const auto& [k, v] : run.parameters) params += k + "=" + v + "\n";
       io::h5::write_attribute(r, "parameters", params, tmp);
@@ -321,7 +322,8 @@ void Scene::Impl::read_checkpoint(const std::string& path) {
     if (f.role == FieldRole::scratch) return;
     // Fields added after version 2 was fixed (yield_projection's): absent from older files, they
     // start from their initial values.
-    if ((f.name == "predictor_shear_rate" || f.name == "plug") && !io::h5::has_link(pg.get(), std::string(f.name))) {
+    if ((f.name == "predictor_shear_rate" || f.name == "plug" || f.name == "rest_anchor") &&
+        !io::h5::has_link(pg.get(), std::string(f.name))) {
       using T = typename std::decay_t<decltype(a)>::value_type;
       a.assign(n, f.name == "plug" ? T(-1) : T(0));
       return;
@@ -409,6 +411,9 @@ void Scene::Impl::read_checkpoint(const std::string& path) {
   run.last_probe = io::h5::read_double_attribute(r, "last_probe", path);
   run.next_checkpoint = io::h5::read_double_attribute(r, "next_checkpoint", path);
   run.wall_before = io::h5::read_double_attribute(r, "wall_before", path);
+  // stop = "still" (added after version 2): absent, no rest window is in progress.
+  run.still_anchor = io::h5::has_attribute(r, "still_anchor") ? io::h5::read_double_attribute(r, "still_anchor", path)
+                                                               : std::numeric_limits<double>::quiet_NaN();
   {
     for (const std::string& kv : split_list(io::h5::read_string_attribute(r, "parameters", path), '\n')) {
       const std::size_t eq = kv.find('=');

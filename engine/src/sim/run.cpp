@@ -10,6 +10,7 @@
 
 #include "scc/core/error.hpp"
 #include "scc/io/run_writer.hpp"
+#include "scc/rheology/state.hpp"
 #include "scene_impl.hpp"
 
 namespace scc {
@@ -269,6 +270,37 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step, const ProbeSp
   double next_progress = wall0 + progress_every;
   double next_wall_checkpoint = d.checkpoint_wall_every > 0 ? wall0 + d.checkpoint_wall_every : HUGE_VAL;
   const double t_start = R.t_start;
+  // stop = "still" (docs/scripting.md, "When has a flow stopped?"): windows of still_window follow
+  // each other from rest_min_time; at a window's end the largest displacement of a fluid particle
+  // since its start and the yielded share of the yield-stress fluid are judged, and a new window
+  // starts from the positions then. True: the window just ended was at rest.
+  auto still = [&]() {
+    const double t = s.clock.time;
+    const long n = static_cast<long>(s.p.size());
+    auto anchor = [&] {
+      for (long i = 0; i < n; ++i) s.p.rest_anchor[i] = s.p.position[i];
+      R.still_anchor = t;
+    };
+    if (t < d.rest_min_time - 1e-12) return false;
+    if (std::isnan(R.still_anchor)) { anchor(); return false; }
+    if (t < R.still_anchor + d.still_window - 1e-9 * d.still_window) return false;
+    double worst = 0;
+    long plastic = 0, yielded = 0;
+#pragma omp parallel for schedule(static) reduction(max : worst) reduction(+ : plastic, yielded)
+    for (long i = 0; i < n; ++i) {
+      if (s.p.kind[i] != ParticleKind::fluid || !s.p.active[i]) continue;
+      worst = std::max(worst, s.domain.delta(s.p.rest_anchor[i], s.p.position[i]).squaredNorm());
+      const auto b = static_cast<rheology::Branch>(s.p.branch[i]);
+      if (b != rheology::Branch::newtonian) ++plastic;
+      if (b == rheology::Branch::yielded) ++yielded;
+    }
+    rep.still_since = R.still_anchor;
+    rep.still_displacement = std::sqrt(worst) / s.def.spacing;
+    rep.still_yielded = plastic > 0 ? double(yielded) / double(plastic) : 0.0;
+    const bool at_rest = rep.still_displacement < d.still_displacement && rep.still_yielded <= d.still_yielded;
+    if (!at_rest) anchor();
+    return at_rest;
+  };
   try {
     while (true) {
       if (s.clock.time >= d.t_end - 1e-12) { rep.stop_reason = "time"; break; }
@@ -315,13 +347,14 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step, const ProbeSp
         std::fprintf(stderr, "%st = %.4f / %.4g s  step %ld  dt %.2e s  |u|max %.3g m/s  iter v/p %d/%d%s  wall %s  left %s%s%s",
                      tty ? "\r\033[K" : "", s.clock.time, d.t_end, s.clock.steps, st.dt, st.max_speed,
                      st.viscosity_iterations, st.pressure_iterations, rej, hms(R.wall_before + now - wall0).c_str(),
-                     hms(left).c_str(), d.stop == "rest" ? " (or at rest)" : "", tty ? "" : "\n");
+                     hms(left).c_str(), d.stop == "rest" || d.stop == "still" ? " (or at rest)" : "", tty ? "" : "\n");
         std::fflush(stderr);
         s.progress_line_open = tty;
         next_progress = now + progress_every;
       }
       if (!go_on) { rep.stop_reason = "callback"; break; }
       if (is_steady) { rep.stop_reason = "steady"; break; }
+      if (d.stop == "still" && still()) { rep.stop_reason = "still"; break; }
       if (d.stop == "rest" && s.clock.time >= d.rest_min_time) {
         const double ke_per_mass = st.kinetic_energy / (double(s.fluid_count) * std::pow(s.def.spacing, s.def.dim) *
                                                         s.wall_density);

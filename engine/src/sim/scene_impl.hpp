@@ -74,6 +74,9 @@ struct RunState {
   std::vector<std::vector<double>> probe_rows;  // t and the probe columns, one row per sample
   double next_checkpoint = std::numeric_limits<double>::infinity();  // s, simulated
   double wall_before = 0;  // s of wall time spent in the run before it was continued
+  // stop = "still": the time the rest window in progress began (the fluid's positions then are
+  // the particles' rest_anchor); NaN: none yet.
+  double still_anchor = std::numeric_limits<double>::quiet_NaN();
   RunReport totals;        // counters of the run so far
   std::vector<std::pair<std::string, std::string>> parameters;  // the case's parameters (--set)
 };

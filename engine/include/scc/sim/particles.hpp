@@ -79,6 +79,8 @@ struct FieldInfo {
     "shear strain since entering a rebar interval (Eq. 17), >= 0")                                                 \
   X(double, predictor_shear_rate, 0.0, "1/s", state, never, plain,                                               \
     "yield_projection: gamma_dot of the viscous predictor u* (last step), which the law of a plug material reads") \
+  X(Vec3, rest_anchor, Vec3::Zero(), "m", derived, never, plain,                                                  \
+    "run stop = \"still\": the position at the start of the rest window in progress (the run's, not the step's)") \
   X(std::int32_t, plug, -1, "-", derived, never, one_based,                                                        \
     "fluid in a plug of unyielded yield-stress fluid moved rigidly this step (yield_projection): plug id")         \
   X(std::int32_t, wall, -1, "-", constant, never, plain, "boundary: wall id; fluid: -1")                           \

@@ -171,11 +171,18 @@ struct StepReport {
 // The run parameters (keys of scene:run{...}), declared like SCC_SCENE_PARAMETERS.
 #define SCC_RUN_PARAMETERS(X)                                                                                     \
   X(double, t_end, 1.0, "s", positive(), "end time")                                                               \
-  X(std::string, stop, "time", "-", one_of("time|rest|steady"),                                                    \
+  X(std::string, stop, "time", "-", one_of("time|rest|steady|still"),                                              \
     "\"rest\": stop once the kinetic energy per unit mass < rest_energy (not before rest_min_time); \"steady\": "  \
-    "once the probes' rates over steady_window are below steady_rate")                                            \
+    "once the probes' rates over steady_window are below steady_rate; \"still\": once, over a window of "          \
+    "still_window, no fluid particle moved more than still_displacement and at most still_yielded of the "          \
+    "yield-stress fluid is yielded at the window's end (not before rest_min_time)")                                \
   X(double, rest_energy, 1e-6, "J/kg", positive(), "rest threshold of the mean 0.5 |u|^2")                      \
-  X(double, rest_min_time, 0.0, "s", at_least(0), "no rest stop before this time")                                \
+  X(double, rest_min_time, 0.0, "s", at_least(0), "stop = \"rest\" or \"still\": no stop before this time (the first still window starts there)") \
+  X(double, still_window, 1.0, "s", positive(), "stop = \"still\": the length of a rest window (windows follow each other)") \
+  X(double, still_displacement, 0.1, "l0", positive(),                                                            \
+    "stop = \"still\": largest displacement of any fluid particle over a window that counts as at rest, in particle spacings") \
+  X(double, still_yielded, 0.01, "-", at_least(0),                                                                \
+    "stop = \"still\": largest share of the fluid with a yield stress on its yielded branch that counts as at rest") \
   X(double, steady_window, 2.0, "s", positive(), "stop = \"steady\": the window of probe rows the rates are fitted over") \
   X(double, steady_rate, 1e-3, "1/s", positive(),                                                                  \
     "stop = \"steady\": largest |least-squares rate| of every steady column (in its unit per s) that counts as steady") \
@@ -214,7 +221,7 @@ struct RunReport {
   long steps = 0;
   double time = 0;         // simulated, s
   double wall_time = 0;    // s
-  std::string stop_reason; // "time", "rest", "steps", "callback"
+  std::string stop_reason; // "time", "rest", "steady", "still", "steps", "callback"
   int frames = 0;
   std::string output;      // HDF5 path written, if any
   long viscosity_iterations = 0, pressure_iterations = 0;  // totals
@@ -232,6 +239,11 @@ struct RunReport {
   bool restarted = false;                     // continued from a checkpoint (or skipped: finished there)
   double steady_since = std::numeric_limits<double>::quiet_NaN();  // stop = "steady": start of the steady window, s
   std::vector<double> steady_rates;           // stop = "steady": the last fitted rates, per watched column
+  // stop = "still": the last window judged (since this run or its restart): start, the largest
+  // displacement of a fluid particle over it (in l0) and the yielded share at its end; NaN: none.
+  double still_since = std::numeric_limits<double>::quiet_NaN();
+  double still_displacement = std::numeric_limits<double>::quiet_NaN();
+  double still_yielded = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Called after every step; return false to stop the run.
