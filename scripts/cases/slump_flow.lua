@@ -4,7 +4,7 @@
 -- `lift_speed`; the script prints the slump flow (mean spread diameter), t500 (time to a 500 mm
 -- spread) and the slump, and writes the run for ParaView.
 -- The paper withholds its measured SL, SF and t500 (Table 2) as an independent check.
---   sccflow scripts/cases/slump_flow.lua --set series=2 --set spacing=0.01
+--   sccflow scripts/cases/slump_flow.lua --set series=2 --set spacing=0.01 [--set rule=still]
 local scc = require "scc"
 local lbox = require "scc.lbox"  -- for lbox.paper_concrete
 
@@ -47,8 +47,14 @@ local function spread(s)
   return ((x1 - x0) + (y1 - y0)) / 2
 end
 local t500
+-- The rest rule: "rest" (the mean kinetic energy per unit mass below rest_energy) or "still" (the
+-- yield-stress rule of docs/scripting.md: --set still_window=, still_displacement=, still_yielded=)
+local rule = scc.param("rule", "rest")
+if rule ~= "rest" and rule ~= "still" then error("rule: expected \"rest\" or \"still\", got \"" .. tostring(rule) .. "\"") end
 local result = scene:run{
-  t_end = t_end, stop = "rest", rest_energy = scc.param("rest_energy", 2e-6), rest_min_time = h_cone / lift + 0.5,
+  t_end = t_end, stop = rule, rest_energy = scc.param("rest_energy", 2e-6), rest_min_time = h_cone / lift + 0.5,
+  still_window = scc.param("still_window", 1.0), still_displacement = scc.param("still_displacement", 0.1),
+  still_yielded = scc.param("still_yielded", 0.01),
   output = scc.output_dir("slump_flow_" .. series .. ".h5"), every = 0.25, case_name = "slump_flow_" .. series,
   on_step = function(info)
     if not t500 and spread(scene) >= 0.5 then t500 = info.time end
@@ -63,6 +69,10 @@ local sf = spread(scene)
 local h = scene:surface_height{ x = c, y = c, radius = 1.5 * spacing }
 print(string.format("stopped (%s) at t = %.2f s after %d steps; wall time %.1f s", result.stop_reason, result.time,
                     result.steps, result.wall_time))
+if result.still_since then
+  print(string.format("last rest window from t = %.2f s: largest displacement %.3f l0, yielded share %.4f",
+                      result.still_since, result.still_displacement, result.still_yielded))
+end
 print(string.format("slump flow SF = %.0f mm, t500 = %s, slump SL = %.1f cm (centre height %.0f mm)", sf * 1000,
                     t500 and string.format("%.2f s (from the start of the lift)", t500) or "not reached",
                     (h_cone - (h == h and h or 0)) * 100, (h == h and h or 0) * 1000))
