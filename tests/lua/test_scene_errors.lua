@@ -88,7 +88,7 @@ scc.test("run definition, probes and fields", function()
   -- run definition
   scene:add_particles(water, { 0.0, 0.0, 0.01, 0.0, 0.0, 0.01, 0.01, 0.01 })
   fails(function() scene:run{ t_end = -1 } end, "scene:run: t_end: expected > 0, got -1")
-  fails(function() scene:run{ stop = "never" } end, 'scene:run: stop: expected one of "time", "rest", "steady", got "never"')
+  fails(function() scene:run{ stop = "never" } end, 'scene:run: stop: expected one of "time", "rest", "steady", "still", got "never"')
   fails(function() scene:run{ t_ned = 1 } end, "scene:run: unknown key 't_ned'")
   fails(function() scene:run{ on_step = 3 } end, "scene:run: on_step: expected a function(info), got number")
   -- found by tests/fuzz: an output directory that cannot be made gave the std::filesystem text
