@@ -48,10 +48,16 @@ local heights = per_sample(function(s) return lbox.heights(s, info) end)
 local flow_state = per_sample(lbox.flow_state)
 
 -- The rest rule is the engine's stop = "steady" on the probe rows (so a run continued from a
--- checkpoint stops where the run never stopped would).
+-- checkpoint stops where the run never stopped would); --set rule=still takes the yield-stress
+-- rule instead (docs/scripting.md, "When has a flow stopped?"; --set still_window=,
+-- still_displacement=, still_yielded=), from the gate's lift.
+local rule = scc.param("rule", "steady")
+if rule ~= "steady" and rule ~= "still" then error("rule: expected \"steady\" or \"still\", got \"" .. tostring(rule) .. "\"") end
 local result = scene:run{
-  t_end = t_end, stop = "steady", steady_rate = rest_speed, steady_window = rest_window,
+  t_end = t_end, stop = rule, steady_rate = rest_speed, steady_window = rest_window,
   steady_after = info.options.gate_time, steady_columns = "h_I,h_II,h_III,h_IV,front",
+  rest_min_time = info.options.gate_time, still_window = scc.param("still_window", 1.0),
+  still_displacement = scc.param("still_displacement", 0.1), still_yielded = scc.param("still_yielded", 0.01),
   output = out, every = 0.25, case_name = "lbox_spmp_" .. series,
   checkpoint = checkpoint ~= "" and { file = checkpoint, every = checkpoint_every } or nil,
   probes = { every = 0.1, csv = scc.output_dir("lbox_spmp_" .. series .. "_heights.csv"),
@@ -70,6 +76,12 @@ local h = lbox.heights(scene, info)
 if result.stop_reason == "steady" then
   print(string.format("flow stopped at t = %.2f s (front and heights below %.3g m/s over %.3g s); run ended at %.2f s",
                       result.steady_since, rest_speed, rest_window, result.time))
+elseif rule == "still" then
+  local w = result.still_since and string.format("last rest window from t = %.2f s: largest displacement %.3f l0, yielded share %.3f",
+                                                 result.still_since, result.still_displacement, result.still_yielded)
+                              or "no rest window ended"
+  print(string.format("%s at t = %.2f s; %s", result.stop_reason == "still" and "flow stopped" or "flow NOT stopped",
+                      result.time, w))
 else
   local r = result.steady_rates or {}
   r = { r[1], r[2], r[3], r[4], r[5] }
@@ -83,4 +95,4 @@ for _, z in ipairs(lbox.zones(scene, info)) do
   print(string.format("zone %s: height %.1f mm, particles upper %d lower %d", z.name, z.height * 1000, z.upper, z.lower))
 end
 print("run written to " .. tostring(result.output) .. " (open the .xmf beside it in ParaView)")
-return { heights = h, result = result, flow_time = result.steady_since }
+return { heights = h, result = result, flow_time = result.steady_since or result.still_since }
