@@ -316,6 +316,7 @@ void Scene::Impl::read_checkpoint(const std::string& path) {
 
   // The particles: the checkpoint's must be the scene's (by id), less those removed since.
   Particles q;
+  bool missing_velocity_old = false;
   Handle pg = io::h5::open_group(file.get(), "particles", path);
   q.visit([&](const FieldInfo& f, auto& a) {
     if (f.role == FieldRole::scratch) return;
@@ -326,9 +327,16 @@ void Scene::Impl::read_checkpoint(const std::string& path) {
       a.assign(n, f.name == "plug" ? T(-1) : T(0));
       return;
     }
+    // velocity_old (viscosity_rate = extrapolated), absent from older files: filled with the
+    // velocity below (no extrapolation in the first step after the restart).
+    if (f.name == "velocity_old" && !io::h5::has_link(pg.get(), std::string(f.name))) {
+      missing_velocity_old = true;
+      return;
+    }
     get(pg.get(), std::string(f.name), a, n, path);
   });
   const bool valid = io::h5::read_int_attribute(m, "lists_valid", path) != 0;
+  if (missing_velocity_old) q.velocity_old = q.velocity;
   if (valid) get(pg.get(), "x_list", q.x_list, n, path);
   else q.x_list.assign(n, Vec3::Zero());
   q.u_star.assign(n, Vec3::Zero());

@@ -41,6 +41,9 @@ Scene::Scene(const SceneDef& d) : impl_(std::make_unique<Impl>()) {
   };
   impl_->pressure_solver = solver::make_solver(settings(d.pressure_solver, d.pressure_tolerance));
   impl_->viscosity_solver = solver::make_solver(settings(d.viscosity_solver, d.viscosity_tolerance));
+  // Picard passes on the viscosity: the solves before the last at their own (looser) tolerance.
+  if (d.viscosity_passes > 1 && d.viscosity_pass_tolerance > 0)
+    impl_->viscosity_solver_pass = solver::make_solver(settings(d.viscosity_solver, d.viscosity_pass_tolerance));
   for (int k = 0; k < 3; ++k) impl_->domain.periodic[k] = d.periodic[k];
   impl_->domain.lo = d.periodic_lo;
   impl_->domain.hi = d.periodic_hi;
@@ -164,6 +167,7 @@ void Scene::add_fluid(int material, std::span<const Vec3> positions, const Vec3&
     p.position[i] = positions[k];
     if (impl_->def.dim == 2) p.position[i].z() = 0;
     p.velocity[i] = velocity;
+    p.velocity_old[i] = velocity;  // no acceleration before the particle was made
     p.kind[i] = ParticleKind::fluid;
     p.material[i] = material;
     p.density[i] = impl_->materials[material].density;
@@ -221,6 +225,7 @@ std::size_t Scene::Impl::append_fluid(int material, std::span<const Vec3> x, con
     p.position[i] = x[k];
     p.velocity[i] = velocity;
     if (def.dim == 2) p.velocity[i].z() = 0;
+    p.velocity_old[i] = p.velocity[i];  // no acceleration before the particle was made
     p.kind[i] = ParticleKind::fluid;
     p.material[i] = material;
     p.density[i] = materials[material].density;

@@ -123,6 +123,16 @@ struct Scene::Impl : State {
   bool lists_hidden = false;          // wall particles were hidden since the lists were made
   double max_speed_start = 0;         // m/s, fluid and moving walls at the start of the step
   std::unique_ptr<solver::LinearSolver> pressure_solver, viscosity_solver;
+  // Viscosity at the new velocity (docs/method.md): the velocity whose shear rate the rheology
+  // stage reads (null: p.velocity), the extrapolated one's storage, the Picard passes' solver at
+  // viscosity_pass_tolerance (null: viscosity_solver), whether the next viscous solve starts from
+  // u* (a Picard pass) or from u^n, and the viscosities before a pass (viscosity_pass_change).
+  const std::vector<Vec3>* rheology_velocity = nullptr;
+  std::vector<Vec3> extrapolated_velocity;
+  std::unique_ptr<solver::LinearSolver> viscosity_solver_pass;
+  bool viscous_warm_start = false;
+  bool viscous_pass_solver = false;
+  std::vector<double> pass_viscosity;
   StepUndo undo;                      // the state before the step in progress
   bool progress_warnings = true;      // rejected steps reported on stderr
   bool progress_line_open = false;    // a progress line rewritten in place is on the terminal
@@ -310,6 +320,9 @@ struct Scene::Impl : State {
   void project_plugs(double dt);
   double restraint_stress(std::size_t i, double dt);  // Eq. 17 term; advances restraint_strain
   int solve_viscosity(double dt, StepReport& rep);
+  // The rheology stage and the viscous solve, with the scene's viscosity_rate and Picard passes
+  // (sim/step.cpp); the iterations of all solves go into rep.
+  void rheology_and_viscosity(double dt, StepReport& rep);
   int collision_guard(double dt, std::vector<Vec3>& pos, std::vector<Vec3>& vel);
   // Share of their per-step correction that the collision guard and the PPE density term apply in a
   // step of dt: min(1, dt / guard_time), so that with guard_time > 0 they act per unit time (their

@@ -99,6 +99,65 @@ void Scene::Impl::reject(const Error& e, double& dt, int& rejected) {
   clock.dt_limit = next;
 }
 
+// Steps 4 and 5 (docs/method.md, "Viscosity at the new velocity"). The rheology stage reads the
+// shear rate of u^n (viscosity_rate = lagged) or of the extrapolated
+// u_ex = u^n + (dt/dt_prev)(u^n - u^(n-1)) (extrapolated; u^n in the first step and when
+// dt_prev = 0); velocity_old then takes u^n for the next step (a state field: a rejected step
+// restores u^(n-1), a checkpoint carries it). Then the viscous solve, and with viscosity_passes
+// K > 1 Picard passes: the law again at the shear rate of u* (the restraint strain from the step's
+// start, so each pass advances it once), a solve warm-started from u*; all solves but the last at
+// viscosity_pass_tolerance when it is set. With viscosity_pass_change c > 0 the passes stop once
+// max |eta' - eta| / eta over the fluid < c (after one more solve at the full tolerance if the
+// last one was loose).
+void Scene::Impl::rheology_and_viscosity(double dt, StepReport& rep) {
+  const double t0 = omp_get_wtime();
+  const long n = static_cast<long>(p.size());
+  if (need_rheology) {
+    rheology_velocity = nullptr;
+    if (def.viscosity_rate == "extrapolated" && clock.steps > 0 && clock.dt_last > 0) {
+      const double ratio = std::min(dt / clock.dt_last, 2.0);
+      extrapolated_velocity.resize(p.size());
+      for (long i = 0; i < n; ++i)
+        extrapolated_velocity[i] = p.velocity[i] + ratio * (p.velocity[i] - p.velocity_old[i]);
+      rheology_velocity = &extrapolated_velocity;
+    }
+    compute_rheology(dt);
+    rheology_velocity = nullptr;
+  }
+  p.velocity_old = p.velocity;
+  rep.t_rheology = omp_get_wtime() - t0;
+  const int passes = need_rheology ? def.viscosity_passes : 1;
+  const bool loose = passes > 1 && viscosity_solver_pass != nullptr;
+  viscous_warm_start = false;
+  viscous_pass_solver = loose;
+  solve_viscosity(dt, rep);
+  int iterations = rep.viscosity_iterations;
+  for (int k = 1; k < passes; ++k) {
+    if (def.viscosity_pass_change > 0) pass_viscosity = p.viscosity;
+    for (long i = 0; i < n; ++i) p.restraint_strain[i] = undo.p.restraint_strain[i];
+    rheology_velocity = &p.u_star;
+    compute_rheology(dt);
+    rheology_velocity = nullptr;
+    bool converged = false;
+    if (def.viscosity_pass_change > 0) {
+      double change = 0;
+      for (long i = 0; i < n; ++i)
+        if (p.kind[i] == ParticleKind::fluid)
+          change = std::max(change, std::abs(p.viscosity[i] - pass_viscosity[i]) / pass_viscosity[i]);
+      converged = change < def.viscosity_pass_change;
+    }
+    if (converged && !viscous_pass_solver) break;  // u* came from a full-tolerance solve
+    viscous_warm_start = true;
+    viscous_pass_solver = loose && !converged && k + 1 < passes;
+    solve_viscosity(dt, rep);
+    iterations += rep.viscosity_iterations;
+    if (converged) break;
+  }
+  viscous_warm_start = false;
+  viscous_pass_solver = false;
+  rep.viscosity_iterations = iterations;
+}
+
 StepReport Scene::Impl::advance(double dt) {
   Impl& s = *this;
   StepReport rep;
@@ -134,11 +193,8 @@ StepReport Scene::Impl::advance(double dt) {
     StepReport r0;
     s.solve_pressure(dt, r0);
   }
-  if (s.need_rheology) s.compute_rheology(dt);
-  double t2 = omp_get_wtime();
-  rep.t_rheology = t2 - t1;
-
-  s.solve_viscosity(dt, rep);
+  s.rheology_and_viscosity(dt, rep);
+  double t2 = t1 + rep.t_rheology;
   if (s.any_plugs) s.mark_unyielded();  // yield test on u* (stages/plugs.cpp)
   double t3 = omp_get_wtime();
   rep.t_viscosity = t3 - t2;

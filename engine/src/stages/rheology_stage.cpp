@@ -52,7 +52,9 @@ void Scene::Impl::compute_rheology(double dt) {
   for (long i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
     double sw = 0, swp = 0;
-    const double gd = shear_rate_of(i, p.velocity, &sw, &swp);
+    // The velocity of the shear rate: u^n, or (Picard pass, viscosity_rate = extrapolated) the
+    // one rheology_velocity names (sim/step.cpp).
+    const double gd = shear_rate_of(i, rheology_velocity ? *rheology_velocity : p.velocity, &sw, &swp);
     p.shear_rate[i] = gd;
     rheology::PointState st;
     st.shear_rate = gd;

@@ -140,13 +140,15 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
       inner[diag_at] = static_cast<int>(r);
       val[diag_at] = diag;
       B.row(r) = rhs.transpose();
-      X.row(r) = p.velocity[i].transpose();
+      // Initial guess: u^n, or in a Picard pass the last pass's u*.
+      X.row(r) = (viscous_warm_start ? p.u_star[i] : p.velocity[i]).transpose();
     }
     sys.chunk_end[chunk] = at;
   }
   end_rows(sys);
   solver::SparseMatrix& A = sys.A;
-  const auto res = viscosity_solver->solve(A, B, X, "viscosity");
+  solver::LinearSolver& solver = viscous_pass_solver && viscosity_solver_pass ? *viscosity_solver_pass : *viscosity_solver;
+  const auto res = solver.solve(A, B, X, "viscosity");
   rep.viscosity_iterations = res.iterations;
   rep.viscosity_residual = res.residual;
   for (long r = 0; r < m; ++r) {

@@ -79,6 +79,8 @@ struct FieldInfo {
     "shear strain since entering a rebar interval (Eq. 17), >= 0")                                                 \
   X(double, predictor_shear_rate, 0.0, "1/s", state, never, plain,                                               \
     "yield_projection: gamma_dot of the viscous predictor u* (last step), which the law of a plug material reads") \
+  X(Vec3, velocity_old, Vec3::Zero(), "m/s", state, never, plain,                                                  \
+    "u^(n-1), the velocity at the start of the last step (viscosity_rate = extrapolated); a new particle: its velocity") \
   X(std::int32_t, plug, -1, "-", derived, never, one_based,                                                        \
     "fluid in a plug of unyielded yield-stress fluid moved rigidly this step (yield_projection): plug id")         \
   X(std::int32_t, wall, -1, "-", constant, never, plain, "boundary: wall id; fluid: -1")                           \

@@ -68,6 +68,14 @@ namespace scc {
     "moves rigidly, at rest where it touches a fixed no-slip wall (docs/rheology.md, issue 10)")                \
   X(std::string, plug_rate, "predictor", "-", one_of("predictor|velocity"),                                        \
     "yield_projection: the shear rate the law of a yield-stress material reads: of the last viscous predictor u* or of the velocity u^n") \
+  X(std::string, viscosity_rate, "lagged", "-", one_of("lagged|extrapolated"),                                      \
+    "shear rate of the rheology stage: of u^n (lagged) or of u^n + (dt/dt_prev)(u^n - u^(n-1)) (docs/method.md, \"Viscosity at the new velocity\")") \
+  X(int, viscosity_passes, 1, "-", closed(1, 50),                                                                   \
+    "Picard passes on the viscosity: after a viscous solve the law is evaluated again at the shear rate of u* and the solve repeated, up to this many solves") \
+  X(double, viscosity_pass_tolerance, 0.0, "-", closed(0, 1e-2),                                                   \
+    "relative residual of the viscous solves of all Picard passes but the last (warm-started from the last u*); 0: the viscous step's") \
+  X(double, viscosity_pass_change, 0.0, "-", at_least(0),                                                          \
+    "Picard passes stop once the viscosity changes by less than this (max |eta' - eta| / eta over the fluid); 0: all viscosity_passes") \
   X(int, threads, 0, "-", closed(0, 512), "OpenMP threads, 0 = the OpenMP default (all cores; docs/benchmarks.md)")
 
 inline constexpr ParamAlias kSceneAliases[] = {{"tolerance", "solver_tolerance"},
