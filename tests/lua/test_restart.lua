@@ -39,15 +39,15 @@ f:write(("restarted %s steps %d\n"):format(tostring(r.restarted), r.steps))
 f:close()
 ]])
 
-scc.test("a case stopped in its second run and restarted ends as the one that ran through", function()
+local function stopped_and_restarted(extra)
   local ref, cut = tmp .. "_ref", tmp .. "_cut"
   os.execute(("mkdir -p %q %q"):format(ref, cut))
-  local code, _, err = run(("%q --quiet --set dir=%s"):format(case, ref))
+  local code, _, err = run(("%q --quiet --set dir=%s %s"):format(case, ref, extra))
   E.equal(code, 0, err)
-  code, _, err = run(("%q --quiet --set dir=%s --set fail_at=0.065"):format(case, cut))
+  code, _, err = run(("%q --quiet --set dir=%s --set fail_at=0.065 %s"):format(case, cut, extra))
   E.that(code == 1 and err:find("stopped at", 1, true), "the cut run should fail in its second run: " .. tostring(err))
   E.equal(read(cut .. "/final.txt"), nil, "no final state from the cut run")
-  code, _, err = run(("%q --quiet --set dir=%s --restart %s/case.ckpt.h5"):format(case, cut, cut))
+  code, _, err = run(("%q --quiet --set dir=%s --restart %s/case.ckpt.h5 %s"):format(case, cut, cut, extra))
   E.equal(code, 0, err)
   -- fail_at was set in the run that wrote the checkpoint and is not now: allowed, and said
   E.that(err:find("note: restart: the case's parameters differ", 1, true) and err:find("fail_at=0.065", 1, true), err)
@@ -56,6 +56,17 @@ scc.test("a case stopped in its second run and restarted ends as the one that ra
   E.equal(a:gsub("restarted %a+", ""), b:gsub("restarted %a+", ""), "final state after the restart differs")
   E.equal(read(ref .. "/probes.csv"), read(cut .. "/probes.csv"), "probe CSV after the restart differs")
   os.execute(("rm -rf %q %q"):format(ref, cut))
+end
+
+scc.test("a case stopped in its second run and restarted ends as the one that ran through", function()
+  stopped_and_restarted("")
+end)
+
+-- The extrapolated shear rate reads velocity_old (u^(n-1)) and the last dt: the checkpoint must
+-- carry both, or the first step after the restart differs (checked: it fails with velocity_old
+-- filled from the velocity on reading).
+scc.test("the same with viscosity_rate = extrapolated and Picard passes", function()
+  stopped_and_restarted("--scene viscosity_rate=extrapolated --scene viscosity_passes=3 --scene viscosity_pass_change=0.05")
   for _, p in ipairs{ case, tmp, tmp .. ".out", tmp .. ".err" } do os.remove(p) end
 end)
 

@@ -492,7 +492,7 @@ TEST_CASE("a rejected step leaves the state as it was") {
   bool same = true;
   for (std::size_t i = 0; i < after.size(); ++i)
     same = same && after.position[i] == before.position[i] && after.velocity[i] == before.velocity[i] &&
-           after.pressure[i] == before.pressure[i];
+           after.pressure[i] == before.pressure[i] && after.velocity_old[i] == before.velocity_old[i];
   CHECK(same);
 }
 
