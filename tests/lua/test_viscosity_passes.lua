@@ -2,7 +2,7 @@
 -- coarse 2D L-box (l0 = 20 mm, concrete No. 1, wall slip, rebar restraint, gate lifted in 2.5 s)
 -- adaptive Picard passes on the viscosity bring h_I at t = 2 s at dt_max = 2 ms close to the
 -- small-step result (0.5 ms with the passes), much closer than the lagged viscosity does
--- (docs/benchmarks.md: 344.6 and 313.9 mm against 349.7 mm). About 15 s on one thread.
+-- (docs/benchmarks.md: 344.6 and 313.9 mm against 349.7 mm). 15-20 s on one thread.
 local scc = require "scc"
 local lbox = require "scc.lbox"
 local E = scc.expect
