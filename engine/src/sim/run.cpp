@@ -324,6 +324,9 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step, const ProbeSp
         while (R.next_probe <= s.clock.time + 1e-9 * probes->every) R.next_probe += probes->every;
         if (!steady_cols.empty()) is_steady = steady(R.probe_rows, steady_cols, d, rep.steady_since, rep.steady_rates);
       }
+      // Judged (and the next window anchored) before the frame and the checkpoint of this step, so a
+      // checkpoint written at a window's end holds the new window.
+      const bool is_still = d.stop == "still" && still();
       const bool go_on = on_step ? on_step(st) : true;
       if (writer && s.clock.time >= R.next_frame - 1e-12) {
         write_frame(*writer, *this, s.need_rheology);
@@ -354,7 +357,7 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step, const ProbeSp
       }
       if (!go_on) { rep.stop_reason = "callback"; break; }
       if (is_steady) { rep.stop_reason = "steady"; break; }
-      if (d.stop == "still" && still()) { rep.stop_reason = "still"; break; }
+      if (is_still) { rep.stop_reason = "still"; break; }
       if (d.stop == "rest" && s.clock.time >= d.rest_min_time) {
         const double ke_per_mass = st.kinetic_energy / (double(s.fluid_count) * std::pow(s.def.spacing, s.def.dim) *
                                                         s.wall_density);
