@@ -5,14 +5,7 @@
 local scc = require "scc"
 local E = scc.expect
 
-local function scene()
-  local s = scc.scene{ dim = 2, spacing = 0.01, gravity = { 0, 0 }, dt_max = 0.01, threads = 1 }
-  s:material{ name = "w", density = 1000, model = "newtonian", viscosity = 1 }
-  local pts = {}
-  for i = 0, 3 do for j = 0, 3 do pts[#pts + 1] = i * 0.01; pts[#pts + 1] = j * 0.01 end end
-  s:add_particles("w", pts)
-  return s
-end
+local function scene() return require("testutil").block(scc, { 0, 0 }) end
 
 -- runs to t_end (or steady) with probes front(t) and h1(t) (NaN at II: no concrete there)
 local function run(front_of_t, h1_of_t, o, t_end)

@@ -7,14 +7,7 @@ local V = require "scc.validation"
 local E = scc.expect
 
 -- A 4 x 4 block of 10 mm particles without walls, stepped at dt = 10 ms.
-local function block(gravity)
-  local s = scc.scene{ dim = 2, spacing = 0.01, gravity = gravity, dt_max = 0.01, threads = 1 }
-  s:material{ name = "w", density = 1000, model = "newtonian", viscosity = 1 }
-  local pts = {}
-  for i = 0, 3 do for j = 0, 3 do pts[#pts + 1] = i * 0.01; pts[#pts + 1] = j * 0.01 end end
-  s:add_particles("w", pts)
-  return s
-end
+local function block(gravity) return require("testutil").block(scc, gravity) end
 
 scc.test("a resting block is still at the end of its first window", function()
   local s = block({ 0, 0 })

@@ -42,4 +42,15 @@ function M.run(command, tmp)
   return code, M.read(tmp .. ".out"), M.read(tmp .. ".err")
 end
 
+-- A 2D scene with a 4 x 4 block of 10 mm particles of a Newtonian fluid (1000 kg/m^3, 1 Pa s) and
+-- no walls, stepped at dt_max = 10 ms, 1 thread; `gravity` as given (nil: the 2D default).
+function M.block(scc, gravity)
+  local s = scc.scene{ dim = 2, spacing = 0.01, gravity = gravity, dt_max = 0.01, threads = 1 }
+  s:material{ name = "w", density = 1000, model = "newtonian", viscosity = 1 }
+  local pts = {}
+  for i = 0, 3 do for j = 0, 3 do pts[#pts + 1] = i * 0.01; pts[#pts + 1] = j * 0.01 end end
+  s:add_particles("w", pts)
+  return s
+end
+
 return M
