@@ -10,6 +10,7 @@
 -- and a mortar particle meets an EP as a no-slip surface (docs/method.md, "Two-phase pairs").
 -- Wall slip with the mortar's constants (Table 4), no rebar restraint.
 --   sccflow scripts/cases/lbox_sidpmp.lua [--set spacing=0.01] [--set method=dpmp] [--set seed=2]
+--                                          [--set checkpoint=FILE [--set checkpoint_wall=600]]
 -- At the default spacing of 20 mm (a quick look) every CA is at least 20 mm across, so the 5-10 mm
 -- fraction cannot be matched: the fit printed first says how far it lands.
 local scc = require "scc"
@@ -26,6 +27,10 @@ local t_end = scc.param("t_end", 30)              -- s, upper bound; the run sto
 local rest_speed = scc.param("rest_speed", 1e-3)  -- m/s (docs/lbox.md, "when the flow has stopped")
 local rest_window = scc.param("rest_window", 2)   -- s
 local out = scc.param("output", scc.output_dir("lbox_sidpmp.h5"))
+-- A checkpoint for long runs (the 10 mm runs take hours): written every `checkpoint_wall` s of
+-- wall time and at the end; continue with `sccflow scripts/cases/lbox_sidpmp.lua ... --restart FILE`.
+local checkpoint = scc.param("checkpoint", "")
+local checkpoint_wall = scc.param("checkpoint_wall", 600)  -- s of wall time
 
 local agg = paper.crushed_stone
 local fit = gradation.fit{ aggregate = agg, l0 = spacing, concrete_volume = paper.concrete_volume, method = method }
@@ -66,6 +71,7 @@ end
 
 local function height(k) return function(s) return lbox.heights(s, info)[k] end end
 local result = scene:run{ t_end = t_end, output = out, every = 0.25, case_name = "lbox_sidpmp",
+  checkpoint = checkpoint ~= "" and { file = checkpoint, wall_every = checkpoint_wall } or nil,
   stop = "steady", steady_rate = rest_speed, steady_window = rest_window, steady_after = info.options.gate_time,
   probes = { every = 0.1, csv = scc.output_dir("lbox_sidpmp_heights.csv"), columns = {
     { "h_I", height(1) }, { "h_II", height(2) }, { "h_III", height(3) }, { "h_IV", height(4) },

@@ -31,13 +31,20 @@ class Cg final : public LinearSolver {
   using LinearSolver::solve;
   Result solve(const CsrView& A, const Eigen::MatrixXd& B, Eigen::MatrixXd& X, const std::string& what) override {
     const detail::Blocks blocks(A.rows);
+    if (!group_.empty()) {
+      block_.setup(A, blocks, group_);
+      return to_result(detail::pcg(A, B, X, block_, blocks, s_.tolerance, s_.max_iterations, "cg", what));
+    }
     jacobi_.setup(A, blocks);
     return to_result(detail::pcg(A, B, X, jacobi_, blocks, s_.tolerance, s_.max_iterations, "cg", what));
   }
+  void set_row_groups(std::vector<int> group) override { group_ = std::move(group); }
 
  private:
   Settings s_;
   detail::Jacobi jacobi_;
+  detail::BlockJacobi block_;
+  std::vector<int> group_;
 };
 
 // Eigen's incomplete Cholesky (Lin and More 1999) with AMD ordering, applied column by column.

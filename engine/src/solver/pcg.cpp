@@ -3,6 +3,7 @@
 // sides per pass over the matrix. See pcg.hpp for the layout and the determinism rule.
 #include "pcg.hpp"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <type_traits>
@@ -309,6 +310,93 @@ void Jacobi::apply(const Blocks& blocks, const double* r, double* z, int k) {
     for (long i = r0; i < r1; ++i)
       for (int c = 0; c < k; ++c) z[i * k + c] = inv_[i] * r[i * k + c];
   });
+}
+
+void BlockJacobi::setup(const CsrView& A, const Blocks& blocks, const std::vector<int>& group) {
+  const long n = A.rows;
+  if (static_cast<long>(group.size()) != n)
+    throw SolverError("block Jacobi: " + std::to_string(group.size()) + " group entries for " + std::to_string(n) +
+                          " rows",
+                      0, NAN);
+  // Rows by group, groups in the order of their ids; groups of one row are plain Jacobi rows.
+  std::vector<std::pair<int, int>> keyed;
+  for (long i = 0; i < n; ++i)
+    if (group[i] >= 0) keyed.emplace_back(group[i], static_cast<int>(i));
+  std::sort(keyed.begin(), keyed.end());
+  members_.clear();
+  start_.assign(1, 0);
+  std::vector<int> single;
+  for (std::size_t a = 0; a < keyed.size();) {
+    std::size_t b = a;
+    while (b < keyed.size() && keyed[b].first == keyed[a].first) ++b;
+    if (b - a >= 2) {
+      for (std::size_t c = a; c < b; ++c) members_.push_back(keyed[c].second);
+      start_.push_back(static_cast<int>(members_.size()));
+    } else {
+      single.push_back(keyed[a].second);
+    }
+    a = b;
+  }
+  const int ng = groups();
+  std::vector<int> local(n, -1), owner(n, -1);
+  offset_.assign(ng + 1, 0);
+  for (int g = 0; g < ng; ++g) {
+    const long k = start_[g + 1] - start_[g];
+    offset_[g + 1] = offset_[g] + k * k;
+    for (int m = start_[g]; m < start_[g + 1]; ++m) {
+      local[members_[m]] = m - start_[g];
+      owner[members_[m]] = g;
+    }
+  }
+  dense_.assign(offset_[ng], 0.0);
+  inv_.assign(n, 0.0);
+  blocks.run([&](long r0, long r1, int) {
+    for (long i = r0; i < r1; ++i) {
+      if (owner[i] >= 0) continue;
+      inv_[i] = 1.0;
+      for (int e = A.outer[i]; e < A.outer[i + 1]; ++e)
+        if (A.inner[e] == i && A.values[e] != 0) inv_[i] = 1.0 / A.values[e];
+    }
+  });
+  bool failed = false;
+#pragma omp parallel for schedule(dynamic, 64) reduction(|| : failed)
+  for (int g = 0; g < ng; ++g) {
+    const int k = start_[g + 1] - start_[g];
+    Eigen::MatrixXd D = Eigen::MatrixXd::Zero(k, k);
+    for (int a = 0; a < k; ++a) {
+      const int i = members_[start_[g] + a];
+      for (int e = A.outer[i]; e < A.outer[i + 1]; ++e)
+        if (owner[A.inner[e]] == g) D(a, local[A.inner[e]]) = A.values[e];
+    }
+    Eigen::LLT<Eigen::MatrixXd> llt(D);
+    if (llt.info() != Eigen::Success) {
+      failed = true;
+      continue;
+    }
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(&dense_[offset_[g]], k, k) =
+        llt.solve(Eigen::MatrixXd::Identity(k, k));
+  }
+  if (failed) throw SolverError("block Jacobi: a diagonal block is not positive definite", 0, NAN);
+}
+
+void BlockJacobi::apply(const Blocks& blocks, const double* r, double* z, int k) {
+  blocks.run([&](long r0, long r1, int) {
+    for (long i = r0; i < r1; ++i)
+      for (int c = 0; c < k; ++c) z[i * k + c] = inv_[i] * r[i * k + c];
+  });
+  const int ng = groups();
+#pragma omp parallel for schedule(dynamic, 64)
+  for (int g = 0; g < ng; ++g) {
+    const int m = start_[g + 1] - start_[g];
+    const int* rows = &members_[start_[g]];
+    const double* inv = &dense_[offset_[g]];
+    for (int a = 0; a < m; ++a)
+      for (int c = 0; c < k; ++c) {
+        double v = 0;
+        for (int b = 0; b < m; ++b) v += inv[a * m + b] * r[static_cast<long>(rows[b]) * k + c];
+        z[static_cast<long>(rows[a]) * k + c] = v;
+      }
+  }
 }
 
 PcgOutcome pcg(const CsrView& A, const Eigen::MatrixXd& B, Eigen::MatrixXd& X, Preconditioner& M,

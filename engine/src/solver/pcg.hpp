@@ -74,6 +74,25 @@ class Jacobi final : public Preconditioner {
   std::vector<double> inv_;
 };
 
+// Jacobi with blocks: rows of one group (a rigid cluster's particles, whose couplings are far
+// stiffer than the rest) are preconditioned by the exact inverse of their diagonal block, every
+// other row by 1/a_ii. Symmetric positive definite (the blocks of an SPD matrix are SPD). With no
+// group of two or more rows it is Jacobi.
+class BlockJacobi final : public Preconditioner {
+ public:
+  // group[i]: the group of row i (any int >= 0), or < 0 for a row of its own.
+  void setup(const CsrView& A, const Blocks& blocks, const std::vector<int>& group);
+  void apply(const Blocks& blocks, const double* r, double* z, int k) override;
+  int groups() const { return static_cast<int>(start_.size()) - 1; }
+
+ private:
+  std::vector<double> inv_;     // 1/a_ii of the rows outside groups (0 for grouped rows)
+  std::vector<int> members_;    // rows of group g: members_[start_[g] .. start_[g + 1])
+  std::vector<int> start_;
+  std::vector<long> offset_;    // where group g's dense inverse (k x k, row-major) starts in dense_
+  std::vector<double> dense_;
+};
+
 struct PcgOutcome {
   int iterations = 0;      // summed over the columns
   double residual = 0;     // largest relative residual

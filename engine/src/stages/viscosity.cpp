@@ -148,6 +148,15 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
   end_rows(sys);
   solver::SparseMatrix& A = sys.A;
   solver::LinearSolver& solver = viscous_pass_solver && viscosity_solver_pass ? *viscosity_solver_pass : *viscosity_solver;
+  // Rigid clusters: their members' couplings are rigid_viscosity_factor (1e3) times stiffer than
+  // the rest, which is what slows plain Jacobi-CG down (2,000+ iterations at 10 mm); block Jacobi
+  // on each cluster takes that stiffness out of the iteration (docs/method.md, "Two-phase pairs").
+  std::vector<int> group;
+  if (!bodies.empty()) {
+    group.resize(m);
+    for (long r = 0; r < m; ++r) group[r] = p.body[rows[r]];
+  }
+  solver.set_row_groups(std::move(group));
   const auto res = solver.solve(A, B, X, "viscosity");
   rep.viscosity_iterations = res.iterations;
   rep.viscosity_residual = res.residual;

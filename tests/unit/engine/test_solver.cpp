@@ -297,3 +297,88 @@ TEST_CASE("amg settings are checked") {
   CHECK_THROWS_WITH_AS(make_solver({"cg", "amg", 1e-8, 10}),
                        "preconditioner: expected \"jacobi\" or \"ichol\", got \"amg\"", ConfigError);
 }
+
+namespace {
+// The 3D Laplacian with 2 x 2 x 2 clusters whose internal couplings are `stiff` times the rest
+// (the viscous system of rigid CA clusters: rigid_viscosity_factor); group[i] is row i's cluster,
+// -1 for rows outside (every other cluster slot stays free, as the mortar does).
+SparseMatrix clustered_3d(int n, double stiff, std::vector<int>& group) {
+  auto id = [n](int i, int j, int k) { return (i * n + j) * n + k; };
+  group.assign(static_cast<std::size_t>(n) * n * n, -1);
+  const int c = n / 2;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        const int g = ((i / 2) * c + j / 2) * c + k / 2;
+        if (i / 2 < c && j / 2 < c && k / 2 < c && g % 2 == 0) group[id(i, j, k)] = g;
+      }
+  std::vector<Eigen::Triplet<double>> t;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        const int a = id(i, j, k);
+        double d = 0.05;
+        const int nb[6][3] = {{i - 1, j, k}, {i + 1, j, k}, {i, j - 1, k}, {i, j + 1, k}, {i, j, k - 1}, {i, j, k + 1}};
+        for (auto& q : nb) {
+          double w = 1.0;
+          if (q[0] >= 0 && q[0] < n && q[1] >= 0 && q[1] < n && q[2] >= 0 && q[2] < n) {
+            const int b = id(q[0], q[1], q[2]);
+            if (group[a] >= 0 && group[a] == group[b]) w = stiff;
+            t.emplace_back(a, b, -w);
+          }
+          d += w;
+        }
+        t.emplace_back(a, a, d);
+      }
+  SparseMatrix A(n * n * n, n * n * n);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+}  // namespace
+
+TEST_CASE("block Jacobi on stiff clusters: the same solution in far fewer iterations") {
+  std::vector<int> group;
+  const auto A = clustered_3d(16, 1e3, group);  // 4,096 rows, 256 clusters of 8
+  const Eigen::MatrixXd B = three_rhs(A.rows());
+  Eigen::MatrixXd Xj = Eigen::MatrixXd::Zero(A.rows(), 3), Xb = Xj, Xc = Xj;
+  const auto rj = make_solver({"cg", "jacobi", 1e-10, 20000})->solve(A, B, Xj, "test");
+  auto blocked = make_solver({"cg", "jacobi", 1e-10, 20000});
+  blocked->set_row_groups(group);
+  const auto rb = blocked->solve(A, B, Xb, "test");
+  make_solver({"cholmod", "jacobi", 1e-10, 5000})->solve(A, B, Xc, "test");
+  MESSAGE("jacobi " << rj.iterations << " iterations, block jacobi " << rb.iterations);
+  CHECK(rb.iterations * 4 < rj.iterations);
+  CHECK((Xb - Xc).norm() / Xc.norm() < 1e-7);
+  CHECK((Xj - Xc).norm() / Xc.norm() < 1e-7);
+  // Cleared groups: Jacobi again, to the bit.
+  blocked->set_row_groups({});
+  Eigen::MatrixXd X2 = Eigen::MatrixXd::Zero(A.rows(), 3);
+  const auto r2 = blocked->solve(A, B, X2, "test");
+  CHECK(r2.iterations == rj.iterations);
+  CHECK(X2 == Xj);
+  // A group vector of the wrong size is an error, not a silent mismatch.
+  blocked->set_row_groups(std::vector<int>(10, 0));
+  CHECK_THROWS_AS(blocked->solve(A, B, X2, "test"), SolverError);
+}
+
+TEST_CASE("block Jacobi: 1 and 2 threads give the same bits") {
+  std::vector<int> group;
+  const auto A = clustered_3d(22, 1e3, group);  // 10,648 rows: several row blocks
+  const Eigen::MatrixXd B = three_rhs(A.rows());
+  Eigen::MatrixXd X1 = Eigen::MatrixXd::Zero(A.rows(), 3), X2 = X1;
+  Result r1, r2;
+  {
+    const ThreadCount one(1);
+    auto s = make_solver({"cg", "jacobi", 1e-9, 20000});
+    s->set_row_groups(group);
+    r1 = s->solve(A, B, X1, "test");
+  }
+  {
+    const ThreadCount two(2);
+    auto s = make_solver({"cg", "jacobi", 1e-9, 20000});
+    s->set_row_groups(group);
+    r2 = s->solve(A, B, X2, "test");
+  }
+  CHECK(r1.iterations == r2.iterations);
+  CHECK(X1 == X2);
+}

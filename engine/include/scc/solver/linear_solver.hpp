@@ -13,6 +13,7 @@
 #include <Eigen/Sparse>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace scc::solver {
 
@@ -57,6 +58,12 @@ class LinearSolver {
   // converge; `what` names the system in the message ("pressure", "viscosity").
   virtual Result solve(const CsrView& A, const Eigen::MatrixXd& B, Eigen::MatrixXd& X,
                        const std::string& what) = 0;
+  // Rows that belong together (the particles of one rigid cluster, whose mutual couplings are
+  // orders of magnitude stiffer than the rest): group[i] >= 0 names row i's group, < 0 none.
+  // "cg" with "jacobi" then preconditions each group by the inverse of its diagonal block (block
+  // Jacobi); the other kinds ignore it. Holds for the following solves until set again (an empty
+  // vector: no groups). Each solve checks the size against its matrix.
+  virtual void set_row_groups(std::vector<int> group) { (void)group; }
   // The same on an Eigen matrix, seen through csr_view (compressed first if it is not).
   Result solve(const SparseMatrix& A, const Eigen::MatrixXd& B, Eigen::MatrixXd& X, const std::string& what);
 };
