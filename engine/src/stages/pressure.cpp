@@ -30,6 +30,8 @@ void Scene::Impl::free_surface() {
   const double n0 = lc.n0_density;
   const double beta = def.surface_beta;
   const double cmin = def.surface_count * lc.count0;
+  const double beta_stay = std::min(beta + def.surface_hysteresis, 1.0);
+  const double cmin_stay = (def.surface_count + def.surface_hysteresis) * lc.count0;
   const long n = static_cast<long>(p.size());
 #pragma omp parallel for schedule(static)
   for (long i = 0; i < n; ++i) {
@@ -63,7 +65,12 @@ void Scene::Impl::free_surface() {
     if (!bar_refs.empty() && p.kind[i] == ParticleKind::fluid) add_bar_density(p.r_star[i], nd, cnt);
     p.number_density[i] = nd;
     // 1: free surface (p = 0); 2: a dry wall particle, out of the PPE and a no-flux neighbour.
-    p.surface[i] = !fluid_near ? 2 : (nd < beta * n0 && cnt < cmin) ? 1 : 0;
+    // surface_hysteresis: a particle that was on the free surface leaves it only past a margin;
+    // without it a particle whose count hovers at cmin flipped between p = 0 and p of its depth
+    // every few steps, and its neighbours rattled (docs/rheology.md, "A rest rule ...").
+    const bool was = p.surface[i] == 1 && p.kind[i] == ParticleKind::fluid;
+    const bool on = was ? nd < beta_stay * n0 && cnt < cmin_stay : nd < beta * n0 && cnt < cmin;
+    p.surface[i] = !fluid_near ? 2 : on ? 1 : 0;
   }
 }
 

@@ -66,7 +66,7 @@ struct FieldInfo {
   X(std::int32_t, material, -1, "-", constant, always, material_or_wall, "fluid: material id; boundary: -1")       \
   X(std::int64_t, id, -1, "-", constant, always, plain,                                                            \
     "stable particle id, >= 0, unique in the scene, kept when particles are reordered or removed")                 \
-  X(std::int8_t, surface, 0, "-", derived, always, plain, "1 on the free surface (Dirichlet p = 0); 2 a dry wall particle (out of the PPE, no flux)")            \
+  X(std::int8_t, surface, 0, "-", state, always, plain, "1 on the free surface (Dirichlet p = 0); 2 a dry wall particle (out of the PPE, no flux)")            \
   X(double, number_density, 0.0, "-", derived, always, plain, "n_i at the predicted positions, re_density")        \
   X(double, viscosity, 0.0, "Pa s", derived, always, plain, "effective viscosity of the particle's law, > 0")     \
   X(std::int32_t, body, -1, "-", constant, bodies, one_based, "fluid in a rigid body (a CA particle): body id")    \
