@@ -205,6 +205,9 @@ void Scene::Impl::move_bodies(double dt) {
       if (def.dim == 2) p.position[i].z() = 0;
       domain.wrap(p.position[i]);
     }
+    // The surface guard skips members (their positions come from the pose): the body as a whole.
+    body_wall_guard(b);
+    domain.wrap(b.centre);
   }
 }
 

@@ -334,6 +334,8 @@ struct Scene::Impl : State {
     return def.guard_time > 0 ? std::min(1.0, dt / def.guard_time) : 1.0;
   }
   int surface_guard();  // fluid kept 0.3 l0 off wall surfaces; returns how many were put back
+  double wall_push(std::size_t i, std::int32_t& jw) const;  // surface_guard's push for one particle
+  int body_wall_guard(RigidBody& b);  // the surface guard for a body after its pose update
   void free_surface();
   void solve_pressure(double dt, StepReport& rep);
   void correct(double dt);

@@ -84,43 +84,95 @@ int Scene::Impl::collision_guard(double dt, std::vector<Vec3>& pos, std::vector<
 // that is only beside its face as far behind it, and throw it through the corner (seen at the
 // L-box passage: fluid just under the wall above the gate put back into the vertical room by up to
 // 1.2 l0).
-int Scene::Impl::surface_guard() {
+// The surface guard's test for one fluid particle: the nearest particle jw of a fixed wall with
+// the guard on, within 1.5 l0, whose patch the particle is over; and how far the particle must move
+// along that wall particle's normal to be h_min = 0.3 l0 off the wall surface. Returns 0 (and
+// jw = -1) when no push is due.
+double Scene::Impl::wall_push(std::size_t i, std::int32_t& jw) const {
   const double l0 = def.spacing;
   const double h_min = 0.3 * l0;
   const double patch2 = 0.25 * (def.dim - 1) * l0 * l0 * (1 + 1e-9);
+  jw = -1;
+  double best = 1.5 * l0;
+  for (auto j : nbr.near(i)) {
+    if (p.kind[j] != ParticleKind::wall) continue;
+    const WallState& w = walls[p.wall[j]];
+    // Moving walls are left out: the edge of a lifting gate pushed fluid into the floor.
+    if (!w.def.surface_guard || w.motion) continue;
+    const Vec3 d = domain.delta(p.position[j], p.position[i]);
+    const double dist = d.norm();
+    if (dist >= best) continue;
+    const Vec3 across = d - d.dot(p.normal[j]) * p.normal[j];
+    if (across.squaredNorm() > patch2) continue;  // beside this particle's patch, not over it
+    best = dist;
+    jw = j;
+  }
+  if (jw < 0) return 0;
+  const double h = domain.delta(p.position[jw], p.position[i]).dot(p.normal[jw]) - 0.5 * l0;
+  // Behind the plane of the wall particles themselves (h < -l0/2) the particle is not at the
+  // surface but in or over the wall: on the rim of an open tank it sits over the top row, whose
+  // patch covers it, and the push along the side face's normal threw it 1.2 l0 back into the tank
+  // at any dt (the 3D dam break at 0.55 s, docs/stability.md). Such a particle is left to the
+  // pressure and the collision guard; one that leaks through a wall is caught by check_state.
+  if (h >= h_min || h < -0.5 * l0) {
+    jw = -1;
+    return 0;
+  }
+  return h_min - h;
+}
+
+int Scene::Impl::surface_guard() {
   const long n = static_cast<long>(p.size());
   int count = 0;
 #pragma omp parallel for schedule(static) reduction(+ : count)
   for (long i = 0; i < n; ++i) {
-    if (p.kind[i] != ParticleKind::fluid) continue;
-    std::int32_t jw = -1;
-    double best = 1.5 * l0;
-    for (auto j : nbr.near(i)) {
-      if (p.kind[j] != ParticleKind::wall) continue;
-      const WallState& w = walls[p.wall[j]];
-      // Moving walls are left out: the edge of a lifting gate pushed fluid into the floor.
-      if (!w.def.surface_guard || w.motion) continue;
-      const Vec3 d = domain.delta(p.position[j], p.position[i]);
-      const double dist = d.norm();
-      if (dist >= best) continue;
-      const Vec3 across = d - d.dot(p.normal[j]) * p.normal[j];
-      if (across.squaredNorm() > patch2) continue;  // beside this particle's patch, not over it
-      best = dist;
-      jw = j;
-    }
+    // Members of rigid bodies: their positions come from the pose (body_wall_guard, after it).
+    if (p.kind[i] != ParticleKind::fluid || p.body[i] >= 0) continue;
+    std::int32_t jw;
+    const double push = wall_push(i, jw);
     if (jw < 0) continue;
     const Vec3& nrm = p.normal[jw];
-    const double h = domain.delta(p.position[jw], p.position[i]).dot(nrm) - 0.5 * l0;
-    if (h >= h_min) continue;
-    // Behind the plane of the wall particles themselves (h < -l0/2) the particle is not at the
-    // surface but in or over the wall: on the rim of an open tank it sits over the top row, whose
-    // patch covers it, and the push along the side face's normal threw it 1.2 l0 back into the tank
-    // at any dt (the 3D dam break at 0.55 s, docs/stability.md). Such a particle is left to the
-    // pressure and the collision guard; one that leaks through a wall is caught by check_state.
-    if (h < -0.5 * l0) continue;
-    p.position[i] += (h_min - h) * nrm;
+    p.position[i] += push * nrm;
     const double vn = (p.velocity[i] - p.velocity[jw]).dot(nrm);
     if (vn < 0) p.velocity[i] -= vn * nrm;
+    ++count;
+  }
+  return count;
+}
+
+// The surface guard for a rigid body, after its pose update: the members' positions come from the
+// pose, so a push on one member alone would be undone. The member that needs the largest push
+// moves the whole body by it (and the body loses its velocity into that wall); up to three passes,
+// for a body in a corner. Returns the number of pushes.
+int Scene::Impl::body_wall_guard(RigidBody& b) {
+  int count = 0;
+  for (int pass = 0; pass < 3; ++pass) {
+    double best = 0;
+    std::int32_t jbest = -1;
+    for (auto i : b.members) {
+      std::int32_t jw;
+      const double push = wall_push(i, jw);
+      if (jw >= 0 && push > best) {
+        best = push;
+        jbest = jw;
+      }
+    }
+    if (jbest < 0) break;
+    const Vec3& nrm = p.normal[jbest];
+    b.centre += best * nrm;
+    const double vn = (b.velocity - p.velocity[jbest]).dot(nrm);
+    if (vn < 0) b.velocity -= vn * nrm;
+    const Mat3 R = b.orientation.toRotationMatrix();
+    for (std::size_t m = 0; m < b.members.size(); ++m) {
+      const auto i = b.members[m];
+      p.position[i] += best * nrm;
+      p.velocity[i] = b.velocity + b.omega.cross(R * b.local[m]);
+      if (def.dim == 2) {
+        p.position[i].z() = 0;
+        p.velocity[i].z() = 0;
+      }
+      domain.wrap(p.position[i]);
+    }
     ++count;
   }
   return count;

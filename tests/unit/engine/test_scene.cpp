@@ -554,3 +554,35 @@ TEST_CASE("a particle that jumps more than max_step_motion fails the step") {
   CHECK_NOTHROW(t->step());
   CHECK_NOTHROW(t->step());
 }
+
+// The surface guard for bodies (stages/guards.cpp, body_wall_guard): a member's position comes
+// from its body's pose, so the guard moves the body. A 3-EP bar falls at 1 m/s onto the floor of
+// an empty tank: every member stays at least 0.3 l0 off the floor's surface, the shape is kept.
+TEST_CASE("a body that hits a wall is kept off it as a whole and keeps its shape") {
+  SceneDef d;
+  d.dim = 2;
+  d.spacing = 0.01;
+  d.gravity = Vec3(0, -9.81, 0);
+  d.threads = 1;
+  d.dt_max = 2e-3;
+  auto s = std::make_unique<Scene>(d);
+  const auto t = make_tank(0, 0, 30, 40, d.spacing);
+  WallDef wd;
+  wd.name = "tank";
+  s->add_wall(wd, t.walls);
+  const int ca = s->add_material(MaterialDef{"ca", 2700, rheology::Newtonian{20.0}});
+  const std::vector<Vec3> shape{Vec3(0.145, 0.02, 0), Vec3(0.155, 0.02, 0), Vec3(0.165, 0.022, 0)};
+  s->add_body(ca, shape, Vec3(0, -1.0, 0));
+  s->initialize();
+  double lowest = 1;
+  for (int k = 0; k < 60; ++k) {
+    s->step();
+    for (const auto& x : members(*s)) lowest = std::min(lowest, x.y());
+  }
+  const auto m = members(*s);
+  REQUIRE(m.size() == 3);
+  MESSAGE("lowest member centre over 60 steps: " << lowest << " m (floor surface at 0)");
+  CHECK(lowest >= 0.3 * d.spacing - 1e-12);
+  CHECK(std::abs((m[1] - m[0]).norm() - (shape[1] - shape[0]).norm()) < 1e-12);
+  CHECK(std::abs((m[2] - m[0]).norm() - (shape[2] - shape[0]).norm()) < 1e-12);
+}
