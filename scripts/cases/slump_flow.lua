@@ -7,6 +7,7 @@
 --   sccflow scripts/cases/slump_flow.lua --set series=2 --set spacing=0.01 [--set rule=still]
 local scc = require "scc"
 local lbox = require "scc.lbox"  -- for lbox.paper_concrete
+local slump = require "scc.slump"
 
 local series = scc.param("series", 1)
 local spacing = scc.param("spacing", 0.02)        -- m
@@ -14,7 +15,7 @@ local t_end = scc.param("t_end", 20)              -- s
 local lift = scc.param("lift_speed", 0.1)         -- m/s, cone lifted 0.3 m in 3 s
 local plate = scc.param("plate", 0.8)             -- m, square base plate
 local rim = scc.param("rim", 0.05)                -- m, height of the plate's rim walls
-local h_cone, r_base, r_top = 0.3, 0.1, 0.05      -- m
+local h_cone = slump.h_cone                        -- m
 
 -- Table 4 (VGM, wall slip) and Table 2 (density) of the series; the plate and the cone take the
 -- wall slip (Eq. 18).
@@ -24,28 +25,14 @@ local material, slip = lbox.paper_concrete(series)
 -- cohesion=kept|dropped.
 for _, k in ipairs{ "preyield_angle", "branch_test", "cohesion" } do material[k] = scc.param(k, material[k]) end
 
-local c = plate / 2
-local scene = scc.scene{ dim = 3, spacing = spacing, dt_max = scc.param("dt_max", 2e-3) }
-local base = scc.geometry.open_box{ min = { 0, 0, 0 }, max = { plate, plate, rim } }
-scene:walls(base, { name = "plate", slip = slip })
--- The cone: walls sampled outside the frustum (3 layers), open at the top and at the base.
-local inner = scc.geometry.frustum{ a = { c, c, 0 }, b = { c, c, h_cone }, radius_a = r_base, radius_b = r_top }
-local cone = scc.geometry.formwork{ cavity = { inner }, openings = {
-  scc.geometry.box{ min = { -1, -1, -1 }, max = { plate + 1, plate + 1, 0 } },
-  scc.geometry.box{ min = { -1, -1, h_cone }, max = { plate + 1, plate + 1, h_cone + 1 } } } }
-scene:walls(cone, { name = "cone", slip = slip })
-scene:moving_wall("cone", { displacement = function(t) return 0, 0, lift * t end })
+local scene, info = slump.build{ spacing = spacing, slip = slip, dt_max = scc.param("dt_max", 2e-3), lift_speed = lift,
+                                 plate = plate, rim = rim }
+local c = info.c
 local mat = scene:material(material)
-local n = scene:fill(inner, mat, { formwork = cone })
+local n = scene:fill(info.inner, mat, { formwork = info.cone })
 print(string.format("slump flow, concrete No. %d: %d particles of %.0f mm (cone %.2f L)", series, n, spacing * 1000,
-                    math.pi * h_cone / 3 * (r_base ^ 2 + r_base * r_top + r_top ^ 2) * 1000))
-
--- Spread: the mean of the concrete's extents along x and y (particle centres + l0).
-local function spread(s)
-  local x1, x0 = s:flow_front{ axis = "x", sign = 1 }, s:flow_front{ axis = "x", sign = -1 }
-  local y1, y0 = s:flow_front{ axis = "y", sign = 1 }, s:flow_front{ axis = "y", sign = -1 }
-  return ((x1 - x0) + (y1 - y0)) / 2
-end
+                    slump.volume * 1000))
+local spread = slump.spread
 local t500
 -- The rest rule: "rest" (the mean kinetic energy per unit mass below rest_energy) or "still" (the
 -- yield-stress rule of docs/scripting.md: --set still_window=, still_displacement=, still_yielded=)
