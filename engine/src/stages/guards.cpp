@@ -141,31 +141,48 @@ int Scene::Impl::surface_guard() {
 }
 
 // The surface guard for a rigid body, after its pose update: the members' positions come from the
-// pose, so a push on one member alone would be undone. The member that needs the largest push
-// moves the whole body by it (and the body loses its velocity into that wall); up to three passes,
-// for a body in a corner. Returns the number of pushes.
+// pose, so a push on one member alone would be undone (and the collision guard's velocity change
+// on one member is shared by the whole body, so it cannot stop a body against a wall). Two tests
+// per member: the surface guard's (fixed walls, 0.3 l0 off the surface), and the distance to every
+// particle of any wall, moving ones too (at least 0.8 l0 = l0/2 + 0.3 l0, the surface guard's
+// distance straight across; the lifting gate is a moving wall). The member that needs the largest
+// push moves the whole body by it, and the body loses its velocity into that wall particle; up to
+// three passes, for a body in a corner. Returns the number of pushes.
 int Scene::Impl::body_wall_guard(RigidBody& b) {
+  const double l0 = def.spacing;
+  const double d_min = 0.8 * l0;
   int count = 0;
   for (int pass = 0; pass < 3; ++pass) {
     double best = 0;
     std::int32_t jbest = -1;
+    Vec3 dir = Vec3::Zero();
     for (auto i : b.members) {
       std::int32_t jw;
       const double push = wall_push(i, jw);
       if (jw >= 0 && push > best) {
         best = push;
         jbest = jw;
+        dir = p.normal[jw];
+      }
+      for (auto j : nbr.near(i)) {
+        if (p.kind[j] != ParticleKind::wall || !p.active[j] || bar_particle(j)) continue;
+        const Vec3 r = domain.delta(p.position[j], p.position[i]);
+        const double d = r.norm();
+        if (d >= d_min || d == 0 || d_min - d <= best) continue;
+        best = d_min - d;
+        jbest = j;
+        dir = r / d;
       }
     }
     if (jbest < 0) break;
-    const Vec3& nrm = p.normal[jbest];
-    b.centre += best * nrm;
-    const double vn = (b.velocity - p.velocity[jbest]).dot(nrm);
-    if (vn < 0) b.velocity -= vn * nrm;
+    b.centre += best * dir;
+    const double vn = (b.velocity - p.velocity[jbest]).dot(dir);
+    if (vn < 0) b.velocity -= vn * dir;
+    if (def.dim == 2) b.velocity.z() = 0;
     const Mat3 R = b.orientation.toRotationMatrix();
     for (std::size_t m = 0; m < b.members.size(); ++m) {
       const auto i = b.members[m];
-      p.position[i] += best * nrm;
+      p.position[i] += best * dir;
       p.velocity[i] = b.velocity + b.omega.cross(R * b.local[m]);
       if (def.dim == 2) {
         p.position[i].z() = 0;

@@ -586,3 +586,51 @@ TEST_CASE("a body that hits a wall is kept off it as a whole and keeps its shape
   CHECK(std::abs((m[1] - m[0]).norm() - (shape[1] - shape[0]).norm()) < 1e-12);
   CHECK(std::abs((m[2] - m[0]).norm() - (shape[2] - shape[0]).norm()) < 1e-12);
 }
+
+// The same for a moving wall (the lifting gate, the slump cone): a plate of boundary particles
+// pushed at 0.5 m/s along the floor of an empty tank meets a 3-EP bar lying on it. The bar is
+// pushed ahead as a whole: no member comes closer than 0.8 l0 to a particle of the plate (the
+// collision guard alone changes one member's velocity, which the body shares out over its members).
+TEST_CASE("a moving wall pushes a body ahead of it as a whole") {
+  SceneDef d;
+  d.dim = 2;
+  d.spacing = 0.01;
+  d.gravity = Vec3(0, -9.81, 0);
+  d.threads = 1;
+  d.dt_max = 2e-3;
+  auto s = std::make_unique<Scene>(d);
+  const auto t = make_tank(0, 0, 40, 20, d.spacing);
+  WallDef wd;
+  wd.name = "tank";
+  s->add_wall(wd, t.walls);
+  BoundaryParticles plate;
+  for (int layer = 1; layer <= 3; ++layer)
+    for (int j = 0; j < 6; ++j) {
+      plate.position.emplace_back(0.05 - (layer - 1) * d.spacing, (j + 0.5) * d.spacing, 0.0);
+      plate.normal.emplace_back(1.0, 0.0, 0.0);
+      plate.layer.push_back(static_cast<std::int8_t>(layer));
+    }
+  WallDef pd;
+  pd.name = "plate";
+  const int pw = s->add_wall(pd, plate);
+  s->set_wall_motion(pw, [](double time) { return Vec3(0.5 * time, 0, 0); });
+  const int ca = s->add_material(MaterialDef{"ca", 2700, rheology::Newtonian{20.0}});
+  const std::vector<Vec3> shape{Vec3(0.075, 0.005, 0), Vec3(0.085, 0.005, 0), Vec3(0.095, 0.005, 0)};
+  s->add_body(ca, shape, Vec3::Zero());
+  s->initialize();
+  double closest = 1;
+  for (int k = 0; k < 100; ++k) {
+    s->step();
+    const Particles& p = s->particles();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.body[i] != 0) continue;
+      for (std::size_t j = 0; j < p.size(); ++j)
+        if (p.kind[j] == ParticleKind::wall && p.wall[j] == pw) closest = std::min(closest, (p.position[i] - p.position[j]).norm());
+    }
+  }
+  const auto m = members(*s);
+  MESSAGE("closest member - plate distance over 100 steps: " << closest / d.spacing << " l0; bar at x = " << m[0].x());
+  CHECK(closest >= 0.8 * d.spacing - 1e-9);
+  CHECK(m[0].x() > 0.05 + 0.5 * 0.2);  // ahead of the plate, which has moved 0.1 m
+  CHECK(std::abs((m[2] - m[0]).norm() - (shape[2] - shape[0]).norm()) < 1e-12);
+}
