@@ -591,7 +591,11 @@ TEST_CASE("a body that hits a wall is kept off it as a whole and keeps its shape
 // pushed at 0.5 m/s along the floor of an empty tank meets a 3-EP bar lying on it. The bar is
 // pushed ahead as a whole: no member comes closer than 0.8 l0 to a particle of the plate (the
 // collision guard alone changes one member's velocity, which the body shares out over its members).
-TEST_CASE("a moving wall pushes a body ahead of it as a whole") {
+namespace {
+// An empty 2D tank 40 x 20 l0 (l0 = 10 mm, dt 2 ms, gravity) with a plate of boundary particles
+// (3 layers, 6 high, face at x = 0.055 m, normals +x) that moves along +x at `speed`. Returns the
+// scene and the plate's wall id.
+std::pair<std::unique_ptr<Scene>, int> pushing_plate(double speed) {
   SceneDef d;
   d.dim = 2;
   d.spacing = 0.01;
@@ -613,7 +617,26 @@ TEST_CASE("a moving wall pushes a body ahead of it as a whole") {
   WallDef pd;
   pd.name = "plate";
   const int pw = s->add_wall(pd, plate);
-  s->set_wall_motion(pw, [](double time) { return Vec3(0.5 * time, 0, 0); });
+  s->set_wall_motion(pw, [speed](double time) { return Vec3(speed * time, 0, 0); });
+  return {std::move(s), pw};
+}
+
+// The smallest distance of a particle of body 0 to the particles of wall `wall`.
+double closest_to_wall(const Scene& s, int wall) {
+  const Particles& p = s.particles();
+  double closest = 1;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.body[i] != 0) continue;
+    for (std::size_t j = 0; j < p.size(); ++j)
+      if (p.kind[j] == ParticleKind::wall && p.wall[j] == wall) closest = std::min(closest, (p.position[i] - p.position[j]).norm());
+  }
+  return closest;
+}
+}  // namespace
+
+TEST_CASE("a moving wall pushes a body ahead of it as a whole") {
+  auto [s, pw] = pushing_plate(0.5);
+  const double l0 = 0.01;
   const int ca = s->add_material(MaterialDef{"ca", 2700, rheology::Newtonian{20.0}});
   const std::vector<Vec3> shape{Vec3(0.075, 0.005, 0), Vec3(0.085, 0.005, 0), Vec3(0.095, 0.005, 0)};
   s->add_body(ca, shape, Vec3::Zero());
@@ -621,16 +644,11 @@ TEST_CASE("a moving wall pushes a body ahead of it as a whole") {
   double closest = 1;
   for (int k = 0; k < 100; ++k) {
     s->step();
-    const Particles& p = s->particles();
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (p.body[i] != 0) continue;
-      for (std::size_t j = 0; j < p.size(); ++j)
-        if (p.kind[j] == ParticleKind::wall && p.wall[j] == pw) closest = std::min(closest, (p.position[i] - p.position[j]).norm());
-    }
+    closest = std::min(closest, closest_to_wall(*s, pw));
   }
   const auto m = members(*s);
-  MESSAGE("closest member - plate distance over 100 steps: " << closest / d.spacing << " l0; bar at x = " << m[0].x());
-  CHECK(closest >= 0.8 * d.spacing - 1e-9);
+  MESSAGE("closest member - plate distance over 100 steps: " << closest / l0 << " l0; bar at x = " << m[0].x());
+  CHECK(closest >= 0.8 * l0 - 1e-9);
   CHECK(m[0].x() > 0.05 + 0.5 * 0.2);  // ahead of the plate, which has moved 0.1 m
   CHECK(std::abs((m[2] - m[0]).norm() - (shape[2] - shape[0]).norm()) < 1e-12);
 }
