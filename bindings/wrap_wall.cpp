@@ -2,11 +2,11 @@
 // on the scene's lattice), scene:moving_wall, and the wall handle they return: a userdata
 // "scc.wall" with the read-only fields name, id and particles (the number of boundary particles).
 // Functions that take a wall accept the handle, the wall's name or its id, nothing else.
+#include <array>
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -138,11 +138,11 @@ int scene_walls(lua_State* L) {
   return add_wall(L, box, a, fname);
 }
 
-// scene:solid_wall(solid, {name =, slip =, layers =, hidden_region = {min =, max =}})
+// scene:solid_wall(solid, {name =, slip =, layers =, hidden_region = {min =, max =}, covered = {"-y", ...}})
 int scene_solid_wall(lua_State* L) {
   const char* fname = "scene:solid_wall";
   SceneBox& box = check_scene(L, fname);
-  WallArgs& a = begin_wall(L, box, fname, {"name", "slip", "layers", "hidden_region"});
+  WallArgs& a = begin_wall(L, box, fname, {"name", "slip", "layers", "hidden_region", "covered"});
   if (!is_solid(L, 2)) value_error(L, fname, "solid", "a solid (scc.geometry)", 2);
   a.solid = check_solid(L, 2, fname);
   const int layers = read_wall_options(L, box, fname, a, "solid", true);
@@ -153,8 +153,27 @@ int scene_solid_wall(lua_State* L) {
     a.def.hidden_region.hi = need_vec3(L, h, "scene:solid_wall: hidden_region", "max");
   }
   lua_pop(L, 1);
+  // covered = {"-y", "+y", ...}: faces of a box that other walls cover (not surfaces).
+  std::array<bool, 6> covered{};
+  if (lua_getfield(L, 3, "covered") != LUA_TNIL) {
+    const int c = lua_gettop(L);
+    if (!lua_istable(L, c)) value_error(L, fname, "covered", "a list of faces (\"-x\", \"+x\", \"-y\", \"+y\", \"-z\", \"+z\")", c);
+    const lua_Integer n = luaL_len(L, c);
+    for (lua_Integer k = 1; k <= n; ++k) {
+      lua_geti(L, c, k);
+      const char* f = lua_tostring(L, -1);
+      const std::string face = f && lua_type(L, -1) == LUA_TSTRING ? f : "";
+      const int axis = face.size() == 2 ? face[1] - 'x' : -1;
+      if (axis < 0 || axis > 2 || (face[0] != '-' && face[0] != '+'))
+        luaL_error(L, "%s: covered[%d]: expected \"-x\", \"+x\", \"-y\", \"+y\", \"-z\" or \"+z\", got %s", fname,
+                   static_cast<int>(k), luaL_tolstring(L, -1, nullptr));
+      covered[2 * axis + (face[0] == '+' ? 1 : 0)] = true;
+      lua_pop(L, 1);
+    }
+  }
+  lua_pop(L, 1);
   geometry::Lattice lat = lattice_of(box);
-  a.particles = protect(L, fname, [&] { return geometry::sample_solid(*a.solid, lat, layers); });
+  a.particles = protect(L, fname, [&] { return geometry::sample_solid(*a.solid, lat, layers, covered); });
   return add_wall(L, box, a, fname);
 }
 

@@ -3,6 +3,7 @@
 #include "scc/geometry/formwork.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <Eigen/Geometry>
 #include <cmath>
 
@@ -193,17 +194,40 @@ BoundaryParticles sample_walls(const Formwork& fw, const Lattice& lat, int layer
   return out;
 }
 
-BoundaryParticles sample_solid(const Solid& solid, const Lattice& lat, int layers) {
+BoundaryParticles sample_solid(const Solid& solid, const Lattice& lat, int layers, std::array<bool, 6> covered) {
   check_lattice(lat);
   check_layers(layers);
   const double h = lat.spacing, reach = layers * h + kTol;
+  const Aabb bb = solid.bounds();
+  // A box with covered faces: depth and normal from the nearest face that is not covered (in 2D
+  // the z faces are never surfaces).
+  const bool by_faces = std::any_of(covered.begin(), covered.end(), [](bool c) { return c; });
+  std::vector<int> faces;
+  if (by_faces) {
+    if (!solid.is_box()) throw ConfigError("covered faces: only a box has faces to cover, got " + solid.describe());
+    for (int f = 0; f < (lat.dim == 2 ? 4 : 6); ++f)
+      if (!covered[f]) faces.push_back(f);
+    if (faces.empty()) throw ConfigError("covered faces: every face of " + solid.describe() + " is covered");
+  }
   BoundaryParticles out;
-  for (const Vec3& p : lattice_points(lat, solid.bounds())) {
+  for (const Vec3& p : lattice_points(lat, bb)) {
     if (!solid.contains(p)) continue;
     Vec3 q = solid.closest_point(p);
     double d = (q - p).norm();
+    if (by_faces) {
+      d = std::numeric_limits<double>::infinity();
+      for (int f : faces) {
+        const int axis = f / 2;
+        const double df = f % 2 == 0 ? p[axis] - bb.lo[axis] : bb.hi[axis] - p[axis];
+        if (df < d) {
+          d = df;
+          q = p;
+          q[axis] += f % 2 == 0 ? -df : df;
+        }
+      }
+    }
     if (d > reach) continue;
-    push(out, p, unit_toward(p, q, p - centre(solid.bounds())), layer_of(d, h));
+    push(out, p, unit_toward(p, q, p - centre(bb)), layer_of(d, h));
   }
   return out;
 }

@@ -368,6 +368,7 @@ bool Solid::contains(const Vec3& p) const { return impl_->contains(p); }
 double Solid::distance(const Vec3& p) const { return impl_->distance(p); }
 Vec3 Solid::closest_point(const Vec3& p) const { return impl_->closest(p); }
 Aabb Solid::bounds() const { return impl_->box_bounds; }
+bool Solid::is_box() const { return impl_->kind == Impl::Kind::box; }
 double Solid::volume() const { return impl_->vol; }
 std::string Solid::describe() const { return impl_->description; }
 

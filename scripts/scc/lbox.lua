@@ -85,7 +85,10 @@ function M.build(material, opts)
   local scene = scc.scene(scene_def)
   local box = scc.geometry.lbox{ dim = o.dim, spacing = l0, h_room = o.h_room, horizontal_top = o.horizontal_top }
   scene:walls(box.formwork, { name = "formwork", slip = o.wall_slip or "no_slip" })
-  scene:solid_wall(box.gate, { name = "gate", slip = o.wall_slip or "no_slip", hidden_region = box.gate_slot })
+  -- In 3D the gate's side faces lie against the side walls: not surfaces (covered), so that the
+  -- gate's particles next to the side walls face the fluid, not the wall (docs/geometry.md).
+  scene:solid_wall(box.gate, { name = "gate", slip = o.wall_slip or "no_slip", hidden_region = box.gate_slot,
+                               covered = o.dim == 3 and { "-y", "+y" } or nil })
   local lift, T, t0 = o.gate_lift, o.gate_time, o.gate_start
   scene:moving_wall("gate", { displacement = function(t)
     local z = lift * math.min(math.max(t - t0, 0.0) / T, 1.0)

@@ -1,6 +1,7 @@
 // Geometry library: solids (analytic and CGAL mesh), lattices, wall/solid/bar sampling, fill, L-box.
 #include <doctest/doctest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -213,6 +214,38 @@ TEST_CASE("sample_solid: a plate gets layers by depth and normals out of it") {
       CHECK(bp.layer[i] == 2);
     if (std::abs(p.x() - 0.205) < 1e-9) CHECK(bp.layer[i] == 1);
   }
+}
+
+// The L-box gate against its side walls (docs/geometry.md): with its side faces y = 0 and y = 0.2
+// covered, the particles of the row next to a side wall face the fluid (-x / +x), not the wall;
+// without, the corner particle's normal points into the side wall and the middle column is a
+// first-layer particle too.
+TEST_CASE("sample_solid: covered faces are not surfaces") {
+  Solid plate = Solid::box({0.2, 0, 0}, {0.23, 0.2, 0.15});
+  const Lattice lat{3, 0.01, {0, 0, 0}};
+  const auto plain = sample_solid(plate, lat);
+  std::array<bool, 6> covered{};
+  covered[2] = covered[3] = true;  // -y, +y
+  const auto gate = sample_solid(plate, lat, 3, covered);
+  REQUIRE(gate.position.size() == plain.position.size());
+  auto at = [](const BoundaryParticles& b, const Vec3& x) {
+    for (std::size_t i = 0; i < b.position.size(); ++i)
+      if ((b.position[i] - x).norm() < 1e-9) return i;
+    FAIL("no particle at the point");
+    return std::size_t{0};
+  };
+  const Vec3 corner(0.205, 0.005, 0.075), middle(0.215, 0.005, 0.075), far_corner(0.225, 0.195, 0.075);
+  CHECK(plain.normal[at(plain, corner)].y() == doctest::Approx(-1.0));
+  CHECK(plain.layer[at(plain, middle)] == 1);
+  CHECK(gate.normal[at(gate, corner)].x() == doctest::Approx(-1.0));
+  CHECK(gate.layer[at(gate, corner)] == 1);
+  CHECK(gate.layer[at(gate, middle)] == 2);
+  CHECK(gate.normal[at(gate, far_corner)].x() == doctest::Approx(1.0));
+  // Covering is for boxes, and something must stay a surface.
+  CHECK_THROWS_AS(sample_solid(Solid::cylinder({0, 0, 0}, {0, 0, 0.1}, 0.05), lat, 3, covered), ConfigError);
+  std::array<bool, 6> all;
+  all.fill(true);
+  CHECK_THROWS_AS(sample_solid(plate, lat, 3, all), ConfigError);
 }
 
 TEST_CASE("bars: rings or an axis line, rows with clear spacing, and fill keeps off them") {

@@ -1,6 +1,7 @@
 #pragma once
 // Formwork, rebars and the particle lattices sampled from them. Results are plain arrays
 // (scc::BoundaryParticles, std::vector<Vec3>) that the engine takes as they are.
+#include <array>
 #include <string>
 #include <vector>
 
@@ -35,8 +36,13 @@ struct Bar {
 
 BoundaryParticles sample_walls(const Formwork& fw, const Lattice& lat, int layers = 3);
 // Boundary particles inside a solid plate or body (a gate): lattice points inside within
-// layers * l0 of its surface; normals point out of the solid.
-BoundaryParticles sample_solid(const Solid& solid, const Lattice& lat, int layers = 3);
+// layers * l0 of its surface; normals point out of the solid. `covered` (a box only): faces that
+// are not surfaces because other walls cover them (a gate's side faces against the side walls),
+// indexed 2 axis + (0 for the lo face, 1 for the hi face); depth and normal then come from the
+// nearest face that is not covered (ConfigError for a solid that is not a box, or all faces
+// covered).
+BoundaryParticles sample_solid(const Solid& solid, const Lattice& lat, int layers = 3,
+                               std::array<bool, 6> covered = {});
 // Bars thinner than the lattice get rings (or a line on the axis) of wall particles at spacing
 // about l0; fluid must then be kept 0.5 l0 off their surface (see fill()).
 BoundaryParticles sample_bars(const std::vector<Bar>& bars, const Lattice& lat);

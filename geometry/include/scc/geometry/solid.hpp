@@ -29,6 +29,7 @@ class Solid {
   double distance(const Vec3& p) const;      // unsigned distance to the surface, m
   Vec3 closest_point(const Vec3& p) const;
   Aabb bounds() const;
+  bool is_box() const;                       // made by box(): bounds() is the box itself
   double volume() const;                     // m^3
   std::string describe() const;              // "box [0,0,0]-[1,1,1]"
 
