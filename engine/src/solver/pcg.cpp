@@ -349,15 +349,7 @@ void BlockJacobi::setup(const CsrView& A, const Blocks& blocks, const std::vecto
     }
   }
   dense_.assign(offset_[ng], 0.0);
-  inv_.assign(n, 0.0);
-  blocks.run([&](long r0, long r1, int) {
-    for (long i = r0; i < r1; ++i) {
-      if (owner[i] >= 0) continue;
-      inv_[i] = 1.0;
-      for (int e = A.outer[i]; e < A.outer[i + 1]; ++e)
-        if (A.inner[e] == i && A.values[e] != 0) inv_[i] = 1.0 / A.values[e];
-    }
-  });
+  diagonal_.setup(A, blocks);  // every row; apply() overwrites the grouped rows
   bool failed = false;
 #pragma omp parallel for schedule(dynamic, 64) reduction(|| : failed)
   for (int g = 0; g < ng; ++g) {
@@ -380,10 +372,7 @@ void BlockJacobi::setup(const CsrView& A, const Blocks& blocks, const std::vecto
 }
 
 void BlockJacobi::apply(const Blocks& blocks, const double* r, double* z, int k) {
-  blocks.run([&](long r0, long r1, int) {
-    for (long i = r0; i < r1; ++i)
-      for (int c = 0; c < k; ++c) z[i * k + c] = inv_[i] * r[i * k + c];
-  });
+  diagonal_.apply(blocks, r, z, k);
   const int ng = groups();
 #pragma omp parallel for schedule(dynamic, 64)
   for (int g = 0; g < ng; ++g) {

@@ -86,7 +86,7 @@ class BlockJacobi final : public Preconditioner {
   int groups() const { return static_cast<int>(start_.size()) - 1; }
 
  private:
-  std::vector<double> inv_;     // 1/a_ii of the rows outside groups (0 for grouped rows)
+  Jacobi diagonal_;             // 1/a_ii for the rows outside groups
   std::vector<int> members_;    // rows of group g: members_[start_[g] .. start_[g + 1])
   std::vector<int> start_;
   std::vector<long> offset_;    // where group g's dense inverse (k x k, row-major) starts in dense_

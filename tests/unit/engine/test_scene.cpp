@@ -555,10 +555,9 @@ TEST_CASE("a particle that jumps more than max_step_motion fails the step") {
   CHECK_NOTHROW(t->step());
 }
 
-// The surface guard for bodies (stages/guards.cpp, body_wall_guard): a member's position comes
-// from its body's pose, so the guard moves the body. A 3-EP bar falls at 1 m/s onto the floor of
-// an empty tank: every member stays at least 0.3 l0 off the floor's surface, the shape is kept.
-TEST_CASE("a body that hits a wall is kept off it as a whole and keeps its shape") {
+namespace {
+// An empty 2D tank wx x wy l0 (l0 = 10 mm, dt_max 2 ms, gravity, 1 thread) for the body guard tests.
+std::unique_ptr<Scene> empty_tank(int wx, int wy) {
   SceneDef d;
   d.dim = 2;
   d.spacing = 0.01;
@@ -566,10 +565,20 @@ TEST_CASE("a body that hits a wall is kept off it as a whole and keeps its shape
   d.threads = 1;
   d.dt_max = 2e-3;
   auto s = std::make_unique<Scene>(d);
-  const auto t = make_tank(0, 0, 30, 40, d.spacing);
+  const auto t = make_tank(0, 0, wx, wy, d.spacing);
   WallDef wd;
   wd.name = "tank";
   s->add_wall(wd, t.walls);
+  return s;
+}
+}  // namespace
+
+// The surface guard for bodies (stages/guards.cpp, body_wall_guard): a member's position comes
+// from its body's pose, so the guard moves the body. A 3-EP bar falls at 1 m/s onto the floor of
+// an empty tank: every member stays at least 0.3 l0 off the floor's surface, the shape is kept.
+TEST_CASE("a body that hits a wall is kept off it as a whole and keeps its shape") {
+  auto s = empty_tank(30, 40);
+  const double l0 = s->def().spacing;
   const int ca = s->add_material(MaterialDef{"ca", 2700, rheology::Newtonian{20.0}});
   const std::vector<Vec3> shape{Vec3(0.145, 0.02, 0), Vec3(0.155, 0.02, 0), Vec3(0.165, 0.022, 0)};
   s->add_body(ca, shape, Vec3(0, -1.0, 0));
@@ -582,35 +591,21 @@ TEST_CASE("a body that hits a wall is kept off it as a whole and keeps its shape
   const auto m = members(*s);
   REQUIRE(m.size() == 3);
   MESSAGE("lowest member centre over 60 steps: " << lowest << " m (floor surface at 0)");
-  CHECK(lowest >= 0.3 * d.spacing - 1e-12);
+  CHECK(lowest >= 0.3 * l0 - 1e-12);
   CHECK(std::abs((m[1] - m[0]).norm() - (shape[1] - shape[0]).norm()) < 1e-12);
   CHECK(std::abs((m[2] - m[0]).norm() - (shape[2] - shape[0]).norm()) < 1e-12);
 }
 
-// The same for a moving wall (the lifting gate, the slump cone): a plate of boundary particles
-// pushed at 0.5 m/s along the floor of an empty tank meets a 3-EP bar lying on it. The bar is
-// pushed ahead as a whole: no member comes closer than 0.8 l0 to a particle of the plate (the
-// collision guard alone changes one member's velocity, which the body shares out over its members).
 namespace {
-// An empty 2D tank 40 x 20 l0 (l0 = 10 mm, dt 2 ms, gravity) with a plate of boundary particles
-// (3 layers, 6 high, face at x = 0.055 m, normals +x) that moves along +x at `speed`. Returns the
-// scene and the plate's wall id.
+// The empty tank, 40 x 20 l0, with a plate of boundary particles (3 layers, 6 high, face at
+// x = 0.055 m, normals +x) that moves along +x at `speed`. Returns the scene and the plate's wall id.
 std::pair<std::unique_ptr<Scene>, int> pushing_plate(double speed) {
-  SceneDef d;
-  d.dim = 2;
-  d.spacing = 0.01;
-  d.gravity = Vec3(0, -9.81, 0);
-  d.threads = 1;
-  d.dt_max = 2e-3;
-  auto s = std::make_unique<Scene>(d);
-  const auto t = make_tank(0, 0, 40, 20, d.spacing);
-  WallDef wd;
-  wd.name = "tank";
-  s->add_wall(wd, t.walls);
+  auto s = empty_tank(40, 20);
+  const double l0 = s->def().spacing;
   BoundaryParticles plate;
   for (int layer = 1; layer <= 3; ++layer)
     for (int j = 0; j < 6; ++j) {
-      plate.position.emplace_back(0.05 - (layer - 1) * d.spacing, (j + 0.5) * d.spacing, 0.0);
+      plate.position.emplace_back(0.05 - (layer - 1) * l0, (j + 0.5) * l0, 0.0);
       plate.normal.emplace_back(1.0, 0.0, 0.0);
       plate.layer.push_back(static_cast<std::int8_t>(layer));
     }
@@ -634,9 +629,13 @@ double closest_to_wall(const Scene& s, int wall) {
 }
 }  // namespace
 
+// The same for a moving wall (the lifting gate, the slump cone): a plate of boundary particles
+// pushed at 0.5 m/s along the floor of an empty tank meets a 3-EP bar lying on it. The bar is
+// pushed ahead as a whole: no member comes closer than 0.8 l0 to a particle of the plate (the
+// collision guard alone changes one member's velocity, which the body shares out over its members).
 TEST_CASE("a moving wall pushes a body ahead of it as a whole") {
   auto [s, pw] = pushing_plate(0.5);
-  const double l0 = 0.01;
+  const double l0 = s->def().spacing;
   const int ca = s->add_material(MaterialDef{"ca", 2700, rheology::Newtonian{20.0}});
   const std::vector<Vec3> shape{Vec3(0.075, 0.005, 0), Vec3(0.085, 0.005, 0), Vec3(0.095, 0.005, 0)};
   s->add_body(ca, shape, Vec3::Zero());
