@@ -13,6 +13,7 @@
 
 #include "embedded_lua.hpp"
 #include "lua_util.hpp"
+#include "wrap_frame.hpp"
 #include "wrap_geometry.hpp"
 #include "wrap_scene.hpp"
 
@@ -197,6 +198,8 @@ extern "C" LUAMOD_API int luaopen_scc(lua_State* L) {
   lua_setfield(L, -2, "output_dir");
   lua_pushcfunction(L, scc::lua::l_clock);
   lua_setfield(L, -2, "clock");
+  scc::lua::push_read_frame(L);
+  lua_setfield(L, -2, "read_frame");
   scc::lua::add_test_functions(L);
   return 1;
 }

@@ -16,6 +16,25 @@ function M.particles(scene, dim)
   return { dim = dim, position = pos, ca = ca }
 end
 
+-- The same set from a frame file of a run (scc.read_frame(path, {"position", "kind", "body"})):
+-- its fluid particles (kind 0), CA = particles of a rigid body (body > 0).
+function M.frame_particles(frame, dim)
+  local where = "segregation.frame_particles"
+  if dim ~= 2 and dim ~= 3 then error(where .. ": dim: expected 2 or 3 (the run's), got " .. tostring(dim), 2) end
+  local f = type(frame) == "table" and frame.fields
+  if type(f) ~= "table" or not (f.position and f.kind and f.body) then
+    error(where .. ": expected a frame from scc.read_frame with the fields position, kind and body", 2)
+  end
+  local pos, ca = {}, {}
+  for i = 1, #f.kind do
+    if f.kind[i] == 0 then
+      for a = 1, dim do pos[#pos + 1] = f.position[(i - 1) * 3 + a] end
+      ca[#ca + 1] = f.body[i] > 0
+    end
+  end
+  return { dim = dim, position = pos, ca = ca }
+end
+
 local function check_set(set, where)
   if type(set) ~= "table" or (set.dim ~= 2 and set.dim ~= 3) or type(set.position) ~= "table" or type(set.ca) ~= "table" then
     error(where .. ": expected a particle set {dim =, position =, ca =} (segregation.particles), got " .. type(set), 3)

@@ -72,3 +72,32 @@ scc.test("from a scene: the particles of rigid bodies are CA", function()
   near(zz[1].lower, 1.0, 1e-12, "scene lower")
   near(zz[1].upper, 0.0, 1e-12, "scene upper")
 end)
+
+scc.test("from a frame file (scc.read_frame): the same set as from the scene, walls left out", function()
+  local dir = os.getenv("TMPDIR") or "/tmp"
+  local out = ("%s/scc_test_seg_frame_%d.h5"):format(dir, os.time())
+  local scene = scc.scene{ dim = 2, spacing = l0, dt_max = 1e-3 }
+  local tank = scc.geometry.open_box{ min = { 0, 0 }, max = { 0.06, 0.06 } }
+  scene:walls(tank, { name = "tank" })
+  scene:material{ name = "mortar", density = 2150, model = "newtonian", viscosity = 50 }
+  scene:material{ name = "ca", density = 2720, model = "newtonian", viscosity = 50 }
+  scene:add_body("ca", { { 0.015, 0.015 }, { 0.025, 0.015 } })
+  scene:add_particles("mortar", { 0.005, 0.005, 0.015, 0.005, 0.025, 0.005, 0.035, 0.005, 0.035, 0.015 })
+  local r = scene:run{ t_end = 0.003, output = out, every = 0.001, progress = false }
+  local frame = scc.read_frame(("%s.frames/%05d.h5"):format(out:gsub("%.h5$", ""), r.frames - 1), { "position", "kind", "body" })
+  near(frame.time, r.time, 1e-12, "the last frame is the final state")
+  E.equal(frame.fields.velocity, nil, "only the fields asked for are read")
+  E.equal(frame.components.position, 3, "positions have three components, also in 2D")
+  local a, b = seg.frame_particles(frame, 2), seg.particles(scene, 2)
+  E.equal(#a.ca, 7, "fluid particles in the frame (walls left out)")
+  E.equal(#a.ca, #b.ca)
+  for i = 1, #b.ca do E.that(a.ca[i] == b.ca[i], "CA flag of fluid particle " .. i) end
+  for k = 1, #b.position do near(a.position[k], b.position[k], 1e-15, "position number " .. k) end
+  fails(function() scc.read_frame(out) end, "not an sccflow frame")
+  fails(function() scc.read_frame(out .. ".missing") end, "no such file")
+  fails(function() seg.frame_particles({ fields = { position = {} } }, 2) end, "expected a frame from scc.read_frame")
+  fails(function() scc.read_frame(("%s.frames/00000.h5"):format(out:gsub("%.h5$", "")), { "nope" }) end,
+        "no field nope (the frame holds: body id kind")
+  os.remove(out)
+  os.remove((out:gsub("%.h5$", ".xmf")))
+end)

@@ -269,7 +269,9 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step, const ProbeSp
   const double progress_every = tty ? d.progress_every : std::max(d.progress_every, 10.0);
   double next_progress = wall0 + progress_every;
   double next_wall_checkpoint = d.checkpoint_wall_every > 0 ? wall0 + d.checkpoint_wall_every : HUGE_VAL;
-  const double t_start = R.t_start;
+  // The estimate of the time left extrapolates this process's pace: from the time it began (or
+  // resumed) at, not from the run's start, whose wall time an earlier process spent.
+  const double t_resumed = s.clock.time;
   // stop = "still" (docs/scripting.md, "When has a flow stopped?"): windows of still_window follow
   // each other from rest_min_time; at a window's end the largest displacement of a fluid particle
   // since its start and the yielded share of the yield-stress fluid are judged, and a new window
@@ -343,7 +345,7 @@ RunReport Scene::run(const RunDef& d, const StepCallback& on_step, const ProbeSp
         next_wall_checkpoint = d.checkpoint_wall_every > 0 ? omp_get_wtime() + d.checkpoint_wall_every : HUGE_VAL;
       }
       if (d.progress && now >= next_progress) {
-        const double done = (s.clock.time - t_start) / (d.t_end - t_start);
+        const double done = (s.clock.time - t_resumed) / (d.t_end - t_resumed);
         const double left = done > 0 ? (now - wall0) * (1 - done) / done : NAN;
         char rej[48] = "";
         if (rep.rejected > 0) std::snprintf(rej, sizeof rej, "  rejected %ld", rep.rejected);
