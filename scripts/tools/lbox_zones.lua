@@ -53,7 +53,7 @@ while true do
     end
     print(line .. (empty and "      -" or ("   %6.2f"):format(seg.deviation(sim, t8.total))))
     read = read + 1
-    next_time = frame.time + every
+    repeat next_time = next_time + every until next_time > frame.time + 1e-9 or every == 0
   end
   k = k + 1
 end

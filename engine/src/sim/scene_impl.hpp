@@ -203,6 +203,7 @@ struct Scene::Impl : State {
   std::vector<Vec3> guard_du;           // collision guard: velocity change per particle
   std::vector<Vec3> ppe_velocity;       // PPE: the velocity whose divergence is taken, per particle
   std::vector<double> predictor_pressure;  // max(p^n, 0), whose gradient the predictor takes
+  std::vector<double> wall_viscosity;      // Pa s: the viscosity of a row's wall and bar terms (viscous step)
   // One set of system buffers serves the viscous step and the PPE in turn (they are never alive at
   // once): the larger of the two matrices, about 1.5 kB per fluid particle in 3D, held once.
   LinearSystem system;

@@ -88,7 +88,7 @@ void Scene::Impl::add_bar_terms(std::size_t i, double& diag, Vec3& rhs) const {
     if (q.rho >= k.reach()) continue;
     const double along = axial_share(b, q);
     if (along <= 0) continue;
-    const double a = p.viscosity[i] * k.kappa(q.rho) * along;
+    const double a = wall_viscosity[i] * k.kappa(q.rho) * along;  // viscous step: EPs take their mortar's
     diag += a;
     rhs += a * walls[b.wall].velocity;
   }

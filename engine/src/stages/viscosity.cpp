@@ -75,6 +75,29 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
     }
   }
 
+  // The viscosity of each row's no-slip wall and bar terms. A free particle: its own. An EP of a
+  // rigid cluster: the kernel-weighted mean of its mortar neighbours' (free fluid particles), since
+  // a CA meets a wall or a bar through the mortar film between them, as a mortar particle meets
+  // an EP (the pair rule's 2 eta_m); its own law, the CA-assembly law, describes CA against CA.
+  // Without mortar neighbours (CA packed against the wall) it keeps its own (docs/method.md,
+  // "Two-phase pairs").
+  wall_viscosity.assign(p.viscosity.begin(), p.viscosity.end());
+  if (!bodies.empty()) {
+#pragma omp parallel for schedule(static)
+    for (long r = 0; r < m; ++r) {
+      const auto i = rows[r];
+      if (p.body[i] < 0) continue;
+      double sw = 0, se = 0;
+      for (auto j : nbr.of(i)) {
+        if (p.kind[j] != ParticleKind::fluid || p.body[j] >= 0) continue;
+        const double w = weight(domain.delta(p.position[i], p.position[j]).norm(), re);
+        sw += w;
+        se += w * p.viscosity[j];
+      }
+      if (sw > 0) wall_viscosity[i] = se / sw;
+    }
+  }
+
   LinearSystem& sys = system;
   begin_rows(sys, row_caps().fluid, 3);
   int* outer = sys.A.outerIndexPtr();
@@ -111,7 +134,7 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
           ++at;
         } else if (w > 0 && is_boundary(p.kind[j]) && walls[p.wall[j]].def.slip == WallSlip::no_slip &&
                    !bar_particle(j) && !occluded(i, j, rij)) {
-          const double a = c * eta_i * w * noslip_beta(i, j, rij);
+          const double a = c * wall_viscosity[i] * w * noslip_beta(i, j, rij);
           diag += a;
           rhs += a * p.velocity[j];
         }

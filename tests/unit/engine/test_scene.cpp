@@ -320,7 +320,8 @@ TEST_CASE("surface guard: fluid in front of a wall is put back, fluid over the w
 
 // PMS rigid clusters (engine/src/sim/bodies.cpp).
 namespace {
-std::unique_ptr<Scene> body_scene(double rho_body, Vec3 velocity, Vec3 gravity, double eta_body = 20.0) {
+std::unique_ptr<Scene> body_scene(double rho_body, Vec3 velocity, Vec3 gravity, double eta_body = 20.0,
+                                  Vec3 shift = Vec3::Zero()) {
   SceneDef d;
   d.dim = 2;
   d.spacing = 0.01;
@@ -334,7 +335,8 @@ std::unique_ptr<Scene> body_scene(double rho_body, Vec3 velocity, Vec3 gravity, 
   const int mortar = s->add_material(MaterialDef{"mortar", 2150, rheology::Newtonian{20.0}});
   const int ca = s->add_material(MaterialDef{"ca", rho_body, rheology::Newtonian{eta_body}});
   // An L-shaped aggregate of four particles in the middle of a 30 x 30 bath.
-  const std::vector<Vec3> shape{Vec3(0.145, 0.155, 0), Vec3(0.155, 0.155, 0), Vec3(0.165, 0.155, 0), Vec3(0.145, 0.165, 0)};
+  std::vector<Vec3> shape{Vec3(0.145, 0.155, 0), Vec3(0.155, 0.155, 0), Vec3(0.165, 0.155, 0), Vec3(0.145, 0.165, 0)};
+  for (auto& x : shape) x += shift;
   std::vector<Vec3> bath;
   for (int i = 0; i < 30; ++i)
     for (int j = 0; j < 30; ++j) {
@@ -414,6 +416,32 @@ TEST_CASE("a body sinks at the same speed whatever its own viscosity: mortar mee
   MESSAGE("sunk: " << d_stiff << " m (EP 20 Pa s), " << d_soft << " m (EP 0.002 Pa s)");
   REQUIRE(d_stiff > 1e-4);
   CHECK(std::abs(d_soft - d_stiff) < 0.01 * d_stiff);
+}
+
+// An EP meets a no-slip wall through the mortar between them: its wall term takes its mortar
+// neighbours' viscosity, not its own CA-assembly law's (docs/method.md, "Two-phase pairs"). With
+// its own, a body of 1e3 times the mortar's viscosity stuck to the wall it slid along.
+TEST_CASE("a body sliding down a no-slip wall feels the mortar's drag there, whatever its own viscosity") {
+  const Vec3 at_wall(-0.14, 0, 0);  // the L's left column in the first fluid column, beside the tank's wall
+  auto stiff = body_scene(2720, Vec3::Zero(), Vec3(0, -9.81, 0), 2e4, at_wall);
+  auto soft = body_scene(2720, Vec3::Zero(), Vec3(0, -9.81, 0), 20.0, at_wall);
+  auto free = body_scene(2720, Vec3::Zero(), Vec3(0, -9.81, 0), 20.0);
+  stiff->initialize();
+  soft->initialize();
+  free->initialize();
+  const double y0 = stiff->body_centre(0).y();
+  for (int k = 0; k < 100; ++k) {
+    stiff->step();
+    soft->step();
+    free->step();
+  }
+  const double d_stiff = y0 - stiff->body_centre(0).y(), d_soft = y0 - soft->body_centre(0).y();
+  const double d_free = y0 - free->body_centre(0).y();
+  MESSAGE("sunk beside the wall: " << d_stiff << " m (EP 2e4 Pa s), " << d_soft << " m (EP 20 Pa s); in the middle "
+                                   << d_free << " m");
+  REQUIRE(d_soft > 1e-4);
+  CHECK(d_soft < d_free);  // the wall does hold it back
+  CHECK(std::abs(d_stiff - d_soft) < 0.02 * d_soft);
 }
 
 // docs/validation.md, settling: with the repulsive MPS gradient the hydrostatic pressure exerted
