@@ -4,6 +4,10 @@ and mortar particles within a slab |y - y0| < half_width, plotted x against z, o
 
     python3 scripts/plot/section.py RUN.h5 [RUN2.h5 ...] --out PNG [--y0 0.4] [--half-width 0.015]
                                     [--titles "A|B"] [--xlim 0 0.8] [--zlim 0 0.12]
+                                    [--time T] [--panel-height 1.9]
+
+--time T: the frame nearest to T s in each run (default: the last); --panel-height: inches per
+panel (the L-box's 0.6 m of height wants about 4).
 
 Reads the HDF5 frames that scene:run writes (frames/NNNNN/position, kind, body; body > 0 marks a
 CA's EP). Debian 12: apt-get install python3-matplotlib python3-h5py.
@@ -17,7 +21,8 @@ def fail(msg):
 
 
 def parse(argv):
-    o = {"runs": [], "out": None, "y0": 0.4, "half": 0.015, "titles": None, "xlim": None, "zlim": None}
+    o = {"runs": [], "out": None, "y0": 0.4, "half": 0.015, "titles": None, "xlim": None, "zlim": None,
+         "time": None, "height": 1.9}
     i = 0
     while i < len(argv):
         a = argv[i]
@@ -39,6 +44,10 @@ def parse(argv):
                 o["xlim"] = [float(v) for v in take(2)]; i += 3
             elif a == "--zlim":
                 o["zlim"] = [float(v) for v in take(2)]; i += 3
+            elif a == "--time":
+                o["time"] = float(take(1)[0]); i += 2
+            elif a == "--panel-height":
+                o["height"] = float(take(1)[0]); i += 2
             elif a in ("-h", "--help"):
                 print(__doc__); sys.exit(0)
             elif a.startswith("--"):
@@ -62,13 +71,19 @@ def main():
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(len(o["runs"]), 1, figsize=(10, 1.9 * len(o["runs"])), squeeze=False)
+    fig, axes = plt.subplots(len(o["runs"]), 1, figsize=(10, o["height"] * len(o["runs"])), squeeze=False)
     for k, run in enumerate(o["runs"]):
         try:
             frames = h5py.File(run, "r")["frames"]
         except (OSError, KeyError) as e:
             fail("%s: not a sccflow run (%s)" % (run, e))
-        last = frames[sorted(frames.keys())[-1]]
+        names = sorted(frames.keys())
+        if not names:
+            fail("%s: the run holds no frames" % run)
+        if o["time"] is None:
+            last = frames[names[-1]]
+        else:
+            last = min((frames[n] for n in names), key=lambda g: abs(float(g.attrs["time"]) - o["time"]))
         x, kind, body = last["position"][:], last["kind"][:], last["body"][:]
         t = float(last.attrs.get("time", float("nan")))
         sel = (kind == 0) & (abs(x[:, 1] - o["y0"]) < o["half"])
