@@ -349,6 +349,17 @@ std::unique_ptr<Scene> body_scene(double rho_body, Vec3 velocity, Vec3 gravity, 
   s->add_body(ca, shape, velocity);
   return s;
 }
+// How far body 0 of each scene has sunk (m, down positive) after `steps` steps from its start.
+std::vector<double> sunk(std::initializer_list<Scene*> scenes, int steps) {
+  std::vector<double> out;
+  for (Scene* s : scenes) {
+    s->initialize();
+    const double y0 = s->body_centre(0).y();
+    for (int k = 0; k < steps; ++k) s->step();
+    out.push_back(y0 - s->body_centre(0).y());
+  }
+  return out;
+}
 std::vector<Vec3> members(const Scene& s) {
   std::vector<Vec3> out;
   const Particles& p = s.particles();
@@ -386,16 +397,8 @@ TEST_CASE("a rigid body keeps its shape and moves as one") {
 TEST_CASE("a body as dense as its bath sinks far less than a heavy one") {
   auto heavy = body_scene(2720, Vec3::Zero(), Vec3(0, -9.81, 0));
   auto neutral = body_scene(2150, Vec3::Zero(), Vec3(0, -9.81, 0));
-  heavy->initialize();
-  neutral->initialize();
-  const double y0 = heavy->body_centre(0).y();
-  for (int k = 0; k < 100; ++k) {
-    heavy->step();
-    neutral->step();
-  }
-  const double sink_heavy = y0 - heavy->body_centre(0).y();
-  const double sink_neutral = std::abs(y0 - neutral->body_centre(0).y());
-  CHECK(sink_heavy > 5 * sink_neutral);
+  const auto d = sunk({heavy.get(), neutral.get()}, 100);
+  CHECK(d[0] > 5 * std::abs(d[1]));
 }
 
 // The two-phase rule (rheology/pair_viscosity.hpp): mortar meets an EP as a no-slip surface,
@@ -405,14 +408,8 @@ TEST_CASE("a body as dense as its bath sinks far less than a heavy one") {
 TEST_CASE("a body sinks at the same speed whatever its own viscosity: mortar meets it as a wall") {
   auto stiff = body_scene(2720, Vec3::Zero(), Vec3(0, -9.81, 0), 20.0);
   auto soft = body_scene(2720, Vec3::Zero(), Vec3(0, -9.81, 0), 2e-3);
-  stiff->initialize();
-  soft->initialize();
-  const double y0 = stiff->body_centre(0).y();
-  for (int k = 0; k < 100; ++k) {
-    stiff->step();
-    soft->step();
-  }
-  const double d_stiff = y0 - stiff->body_centre(0).y(), d_soft = y0 - soft->body_centre(0).y();
+  const auto d = sunk({stiff.get(), soft.get()}, 100);
+  const double d_stiff = d[0], d_soft = d[1];
   MESSAGE("sunk: " << d_stiff << " m (EP 20 Pa s), " << d_soft << " m (EP 0.002 Pa s)");
   REQUIRE(d_stiff > 1e-4);
   CHECK(std::abs(d_soft - d_stiff) < 0.01 * d_stiff);
@@ -425,18 +422,9 @@ TEST_CASE("a body sliding down a no-slip wall feels the mortar's drag there, wha
   const Vec3 at_wall(-0.14, 0, 0);  // the L's left column in the first fluid column, beside the tank's wall
   auto stiff = body_scene(2720, Vec3::Zero(), Vec3(0, -9.81, 0), 2e4, at_wall);
   auto soft = body_scene(2720, Vec3::Zero(), Vec3(0, -9.81, 0), 20.0, at_wall);
-  auto free = body_scene(2720, Vec3::Zero(), Vec3(0, -9.81, 0), 20.0);
-  stiff->initialize();
-  soft->initialize();
-  free->initialize();
-  const double y0 = stiff->body_centre(0).y();
-  for (int k = 0; k < 100; ++k) {
-    stiff->step();
-    soft->step();
-    free->step();
-  }
-  const double d_stiff = y0 - stiff->body_centre(0).y(), d_soft = y0 - soft->body_centre(0).y();
-  const double d_free = y0 - free->body_centre(0).y();
+  auto away = body_scene(2720, Vec3::Zero(), Vec3(0, -9.81, 0), 20.0);
+  const auto d = sunk({stiff.get(), soft.get(), away.get()}, 100);
+  const double d_stiff = d[0], d_soft = d[1], d_free = d[2];
   MESSAGE("sunk beside the wall: " << d_stiff << " m (EP 2e4 Pa s), " << d_soft << " m (EP 20 Pa s); in the middle "
                                    << d_free << " m");
   REQUIRE(d_soft > 1e-4);
