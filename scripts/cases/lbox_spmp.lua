@@ -91,6 +91,7 @@ else
 end
 print(string.format("%d steps; wall time %.1f s", result.steps, result.wall_time))
 print(string.format("heights [mm]  I %.1f  II %.1f  III %.1f  IV %.1f", h[1] * 1000, h[2] * 1000, h[3] * 1000, h[4] * 1000))
+print(string.format("front %.1f mm (the furthest particle along x)", scene:flow_front{ axis = "x", sign = 1 } * 1000))
 for _, z in ipairs(lbox.zones(scene, info)) do
   print(string.format("zone %s: height %.1f mm, particles upper %d lower %d", z.name, z.height * 1000, z.upper, z.lower))
 end
