@@ -29,7 +29,9 @@ mkdir -p "$out/logs"
 [ -x "$bin" ] || { echo "convergence.sh: no sccflow binary at $bin (build first, or set SCCFLOW)" >&2; exit 2; }
 header="case,series,spacing_mm,particles,stopped,t_stop_s,sf_mm,t500_s,slump_cm,h1_mm,h2_mm,h3_mm,h4_mm,front_mm,steps,wall_s,engine"
 if [ ! -f "$csv" ]; then echo "$header" >"$csv"; fi
-engine=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
+# The last commit that changed the compiled code (docs-only commits leave the engine as it was).
+engine=$(git log -1 --format=%h -- engine geometry bindings CMakeLists.txt 2>/dev/null || echo unknown)
+[ -n "$engine" ] || engine=unknown
 
 have() { grep -q "^$1,$2,$3," "$csv"; }
 
