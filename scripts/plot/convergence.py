@@ -103,14 +103,14 @@ def main(argv):
         print("|---|---|" + "---:|" * len(levels))
         for key, label in QUANTITIES.get(case, []):
             vals = [value(r, key) for r in levels]
-            ref, how = float("nan"), "-"
+            ref, how, ref_h = float("nan"), "-", None
             fin = [(r["_h"], v) for r, v in zip(levels, vals) if not math.isnan(v)]
             if len(fin) >= 3:
                 rich = richardson([x[0] for x in fin[-3:]], [x[1] for x in fin[-3:]])
                 if rich:
                     ref, how = rich[0], "Richardson %.4g (p = %.2f)" % rich
             if math.isnan(ref) and fin:
-                ref, how = fin[-1][1], "finest %.4g" % fin[-1][1]
+                ref, how, ref_h = fin[-1][1], "finest (%g mm) %.4g" % (fin[-1][0], fin[-1][1]), fin[-1][0]
             cells = []
             pts = []
             for r, v in zip(levels, vals):
@@ -118,8 +118,10 @@ def main(argv):
                     cells.append(" - |")
                     continue
                 err = abs(v - ref) / abs(ref) if ref == ref and ref != 0 else float("nan")
-                cells.append(" %.4g (%s) |" % (v, "ref" if how.startswith("finest") and r is levels[-1] and v == ref
-                                                 else "%.1f %%" % (100 * err)))
+                if r["_h"] == ref_h:
+                    cells.append(" %.4g (ref) |" % v)
+                    continue
+                cells.append(" %.4g (%.1f %%) |" % (v, 100 * err))
                 if err == err and err > 0:
                     pts.append((r["_wall"], err, r["_h"]))
             print("| %s | %s |%s" % (label, how, "".join(cells)))

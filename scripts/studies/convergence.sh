@@ -47,7 +47,11 @@ run_one() {
   if [ "$case" = slump ]; then
     "$bin" scripts/cases/slump_flow.lua --threads 1 --set series="$s" --set spacing="$l0" --out "$dir" >"$log" 2>&1 || status=$?
   else
-    "$bin" scripts/cases/lbox_spmp.lua --threads 1 --set series="$s" --set spacing="$l0" --set t_end=60 --out "$dir" >"$log" 2>&1 || status=$?
+    # Checkpointed every 2 s of flow: a run stopped with the session goes on from there next time.
+    local ck=$dir/checkpoint.h5 restart=()
+    if [ -f "$ck" ]; then restart=(--restart "$ck"); echo "   continued from $ck" >&2; fi
+    "$bin" scripts/cases/lbox_spmp.lua --threads 1 --set series="$s" --set spacing="$l0" --set t_end=60 \
+      --set checkpoint="$ck" --set checkpoint_every=2 "${restart[@]}" --out "$dir" >>"$log" 2>&1 || status=$?
   fi
   if [ $status -ne 0 ]; then
     echo "   failed (exit $status): see $log" >&2
