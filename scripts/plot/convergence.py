@@ -94,7 +94,7 @@ def main(argv):
         except (KeyError, ValueError) as e:
             fail("%s: a row without case, series, spacing_mm or wall_s (%s)" % (path, e))
         groups.setdefault(key, {})[r["_h"]] = r  # a repeated run: the last row counts
-    curves = {}
+    curves, walls = {}, {}
     for (case, series) in sorted(groups):
         levels = sorted(groups[(case, series)].values(), key=lambda r: -r["_h"])
         print("\n%s, concrete No. %d (%s)" % (NAMES.get(case, case), series, path))
@@ -125,7 +125,8 @@ def main(argv):
                 if err == err and err > 0:
                     pts.append((r["_wall"], err, r["_h"]))
             print("| %s | %s |%s" % (label, how, "".join(cells)))
-            curves.setdefault(case, []).append(("No. %d %s" % (series, label), pts))
+            curves.setdefault(case, []).append((series, label, pts))
+        walls.setdefault(case, []).extend(r["_wall"] for r in levels)
         print("| wall time (s) | - |" + "".join(" %.0f |" % r["_wall"] for r in levels))
         print("| stopped | - |" + "".join(" %s |" % r.get("stopped", "?") for r in levels))
     if not draw:
@@ -139,17 +140,24 @@ def main(argv):
     cases = [c for c in ("slump", "lbox") if c in curves]
     fig, axes = plt.subplots(1, len(cases), figsize=(6.5 * len(cases), 4.8), squeeze=False)
     for ax, case in zip(axes[0], cases):
-        for label, pts in curves[case]:
+        # One colour per quantity, one line style and marker per concrete.
+        labels = [q[1] for q in QUANTITIES[case]]
+        colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+        for series, label, pts in curves[case]:
             if not pts:
                 continue
             xs, ys = [p[0] for p in pts], [p[1] for p in pts]
-            line, = ax.loglog(xs, ys, "o-", label=label)
+            style = "o-" if series == 1 else "s--"
+            line, = ax.loglog(xs, ys, style, color=colours[labels.index(label) % len(colours)],
+                              label="No. %d %s" % (series, label))
             for x, y, h in pts:
                 ax.annotate("%g" % h, (x, y), textcoords="offset points", xytext=(3, 3), fontsize=7,
                             color=line.get_color())
+        lo, hi = min(walls[case]), max(walls[case])
+        ax.set_xlim(lo / 1.6, hi * 1.6)  # every run's wall time, the reference runs' too
         ax.set_xlabel("wall time of the run (s, 1 thread)")
         ax.set_ylabel("|value - reference| / |reference|")
-        ax.set_title("%s: error against run time (labels: l0 in mm)" % NAMES.get(case, case), fontsize=10)
+        ax.set_title("%s: difference from the reference against run time\n(labels: l0 in mm; the reference level itself is not drawn)" % NAMES.get(case, case), fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)
     fig.tight_layout()
