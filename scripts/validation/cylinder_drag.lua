@@ -124,6 +124,38 @@ local function run(n)
     print(string.format("  near-field slope A = %.4g m/s against F / (4 pi eta) = %.4g: ratio %.3f", A_sim,
       rho * f * L * L / (4 * math.pi * eta), slope))
   end
+  -- The near field mode by mode: Stokes flow past a no-slip cylinder, stream function
+  -- psi = A sin(theta) (rho ln(rho/R) - rho/2 + R^2/(2 rho)), gives
+  --   u_r = A cos(theta) (ln(rho/R) - 1/2 + R^2/(2 rho^2)),  u_theta = -A sin(theta) (ln(rho/R) + 1/2 - R^2/(2 rho^2)),
+  -- both zero at rho = R (u_r to second order: the bar is impermeable). Per ring, the simulated
+  -- cos(theta) mode of u_r and sin(theta) mode of -u_theta (2 <u cos>, 2 <u sin>) are printed
+  -- beside these with the exact A: the radial one shows how much fluid crosses the hole's edge.
+  do
+    local vy = scene:field("vy", "fluid")
+    local A_ex = rho * f * L * L / (4 * math.pi * eta)
+    local lines = {}
+    for k = 1, 4 do
+      local cr, ct, m, rsum = 0, 0, 0, 0
+      for i = 1, #pos do
+        local dx, dy = pos[i][1] - x0, pos[i][2] - x0
+        local r = math.sqrt(dx * dx + dy * dy)
+        if math.floor((r - R) / l0 + 0.5) == k then
+          local c, sn = dx / r, dy / r
+          local ur, ut = vx[i] * c + vy[i] * sn, -vx[i] * sn + vy[i] * c
+          cr, ct, m, rsum = cr + 2 * ur * c, ct - 2 * ut * sn, m + 1, rsum + r
+        end
+      end
+      if m > 0 then
+        local rr = rsum / m
+        local lg = math.log(rr / R)
+        lines[#lines + 1] = string.format("    rho = %.2f l0 (%d particles): u_r mode %.3g (Stokes %.3g), u_theta mode %.3g (Stokes %.3g) mm/s",
+          rr / l0, m, 1e3 * cr / m, 1e3 * A_ex * (lg - 0.5 + R * R / (2 * rr * rr)),
+          1e3 * ct / m, 1e3 * A_ex * (lg + 0.5 - R * R / (2 * rr * rr)))
+      end
+    end
+    print("  near-field modes (Stokes: the inner solution with the exact A, zero at the bar's surface):")
+    print(table.concat(lines, "\n"))
+  end
   local det = S[1][1] * S[2][2] - S[1][2] * S[2][1]
   local B = det ~= 0 and (S[1][1] * bvec[2] - S[2][1] * bvec[1]) / det or 0 / 0
   local half = #samples // 2
