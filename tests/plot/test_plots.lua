@@ -79,4 +79,27 @@ scc.test("surface.py: profiles at two times from the HDF5 frames; a time outside
   has(out, "--time 5: the run has frames from 0 to 0.2 s only", "surface.py bad time")
 end)
 
+scc.test("convergence.py: Richardson where three levels fall one way, the finest level where not; a wrong CSV is refused", function()
+  -- SF = 500 + 2 h (h in mm) for No. 1: the extrapolation must give 500 with p = 1 and 4 % at 10 mm;
+  -- No. 2 goes up and down: its reference is the finest level.
+  local fh = assert(io.open(dir .. "/runs.csv", "w"))
+  fh:write("case,series,spacing_mm,particles,stopped,t_stop_s,sf_mm,t500_s,slump_cm,h1_mm,h2_mm,h3_mm,h4_mm,front_mm,steps,wall_s,engine\n",
+           "slump,1,20,700,rest,6.8,540,3.0,24.5,nan,nan,nan,nan,nan,3400,22,abc\n",
+           "slump,1,14,1975,rest,6.5,528,2.8,24.3,nan,nan,nan,nan,nan,3260,65,abc\n",
+           "slump,1,10,5504,rest,5.8,520,2.7,24.2,nan,nan,nan,nan,nan,2880,225,abc\n",
+           "slump,2,20,700,t_end,20,510,nan,24.9,nan,nan,nan,nan,nan,3800,24,abc\n",
+           "slump,2,14,1975,rest,5.3,530,nan,24.2,nan,nan,nan,nan,nan,2670,52,abc\n",
+           "slump,2,10,5504,rest,4.8,515,2.4,24.0,nan,nan,nan,nan,nan,2420,191,abc\n")
+  fh:close()
+  local code, out = run("convergence.py", ("%q --png %q"):format(dir .. "/runs.csv", dir .. "/convergence.png"))
+  E.equal(code, 0, "convergence.py exit code (" .. out .. ")")
+  has(out, "| SF (mm) | Richardson 500 (p = 1.00) | 540 (8.0 %) | 528 (5.6 %) | 520 (4.0 %) |", "convergence.py extrapolates No. 1")
+  has(out, "| SF (mm) | finest (10 mm) 515 | 510 (1.0 %) | 530 (2.9 %) | 515 (ref) |", "convergence.py falls back for No. 2")
+  has(out, "| rest (s) | finest (10 mm) 4.8 | - |", "convergence.py: a run stopped by t_end has no time to rest")
+  png(dir .. "/convergence.png")
+  code, out = run("convergence.py", ("%q --no-png"):format(dir .. "/validation.csv"))
+  E.equal(code, 1, "convergence.py exit code on a validation CSV")
+  has(out, "convergence.py: error:", "convergence.py bad file")
+end)
+
 scc.test("clean up", function() E.that(os.execute(("rm -rf %q"):format(dir)), "rm -rf " .. dir) end)
