@@ -43,6 +43,18 @@ foreach(script ${SCC_CASES})
   set_tests_properties(case.${name} PROPERTIES LABELS case ENVIRONMENT "${SCC_LUA_ENV}")
 endforeach()
 
+# The Table 8 driver and its summary (scripts/studies/table8.sh, scripts/tools/table8.lua) on one
+# coarse SI/DPMP run of 0.1 s: the run ends, is marked "ended", and the summary reads zone A's CA
+# fraction from its last frame (the placement's 34 %); a seed not run is listed as missing.
+add_test(NAME tools.table8
+         COMMAND bash -c "set -eo pipefail; d='${CMAKE_CURRENT_BINARY_DIR}/table8'; rm -rf \"$d\" \"$d.txt\"; \
+SCCFLOW='$<TARGET_FILE:sccflow>' SCC_T8_OUT=\"$d\" SCC_T8_SPACING=0.02 SCC_T8_T_END=0.1 SCC_T8_SEEDS=1 SCC_T8_METHODS=si_dpmp \
+scripts/studies/table8.sh >\"$d.txt\" 2>&1; cat \"$d.txt\"; test -f \"$d/si_dpmp_s1/ended\"; \
+grep -Eq 'si_dpmp +[^ ]+ +0\\.10 +t_end +3[2-6]\\.[0-9]' \"$d.txt\"; \
+SCCFLOW='$<TARGET_FILE:sccflow>' '$<TARGET_FILE:sccflow>' scripts/tools/table8.lua --set runs=si_dpmp:\"$d\"/si_dpmp_s1/lbox_sidpmp.h5,dpmp:\"$d\"/none/lbox_sidpmp.h5 --set spacing=0.02 | grep -q 'missing'"
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools.table8 PROPERTIES LABELS "lua;tools" ENVIRONMENT "${SCC_LUA_ENV}")
+
 # Short versions of the two-phase validation scripts (docs/validation.md (f) and (g)), with the
 # scripts' own bounds; the full runs are by hand. Rows go to the build tree, not results/.
 add_test(NAME validation.cluster_rigidity
