@@ -51,7 +51,7 @@ add_test(NAME tools.table8
 SCCFLOW='$<TARGET_FILE:sccflow>' SCC_T8_OUT=\"$d\" SCC_T8_SPACING=0.02 SCC_T8_T_END=0.1 SCC_T8_SEEDS=1 SCC_T8_METHODS=si_dpmp \
 scripts/studies/table8.sh >\"$d.txt\" 2>&1; cat \"$d.txt\"; test -f \"$d/si_dpmp_s1/ended\"; \
 grep -Eq 'si_dpmp +[^ ]+ +0\\.10 +t_end +3[2-6]\\.[0-9]' \"$d.txt\"; \
-SCCFLOW='$<TARGET_FILE:sccflow>' '$<TARGET_FILE:sccflow>' scripts/tools/table8.lua --set runs=si_dpmp:\"$d\"/si_dpmp_s1/lbox_sidpmp.h5,dpmp:\"$d\"/none/lbox_sidpmp.h5 --set spacing=0.02 | grep -q 'missing'"
+SCCFLOW='$<TARGET_FILE:sccflow>' '$<TARGET_FILE:sccflow>' scripts/tools/table8.lua --set runs=si_dpmp:\"$d\"/si_dpmp_s1/lbox_sidpmp.h5,dpmp:\"$d\"/none/lbox_sidpmp.h5 --set spacing=0.02 >\"$d.sum.txt\"; cat \"$d.sum.txt\"; grep 'missing' \"$d.sum.txt\" >/dev/null"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.table8 PROPERTIES LABELS "lua;tools" ENVIRONMENT "${SCC_LUA_ENV}")
 
