@@ -35,6 +35,22 @@ function M.frame_particles(frame, dim)
   return { dim = dim, position = pos, ca = ca }
 end
 
+-- The frame files of a run, in order: <run>.frames/00000.h5, 00001.h5, ... for run = "<run>.h5"
+-- (what has been written so far, for a run that is finished, stopped or still going; {} if none).
+function M.frame_files(run)
+  if type(run) ~= "string" or not run:match("%.h5$") then
+    error("segregation.frame_files: expected a run's .h5 file, got " .. tostring(run), 2)
+  end
+  local dir, out = run:gsub("%.h5$", ".frames/"), {}
+  while true do
+    local file = dir .. ("%05d.h5"):format(#out)
+    local fh = io.open(file, "rb")
+    if not fh then return out end
+    fh:close()
+    out[#out + 1] = file
+  end
+end
+
 local function check_set(set, where)
   if type(set) ~= "table" or (set.dim ~= 2 and set.dim ~= 3) or type(set.position) ~= "table" or type(set.ca) ~= "table" then
     error(where .. ": expected a particle set {dim =, position =, ca =} (segregation.particles), got " .. type(set), 3)

@@ -21,7 +21,6 @@ local csv_path = scc.param("csv", "")
 if not (spacing > 0) then error("lbox_zones: spacing: expected > 0 (m), got " .. tostring(spacing)) end
 if not (every >= 0) then error("lbox_zones: every: expected >= 0 (s), got " .. tostring(every)) end
 
-local frames = run:gsub("%.h5$", ".frames/")
 local zones = seg.lbox_zones{ options = { dim = 3, zones = lbox.defaults.zones } }
 local t8 = paper.table8
 local csv = {}
@@ -33,12 +32,10 @@ local head = "  t (s)"
 for k, z in ipairs(zones) do head = head .. ("   %s total (%4.1f)  up / low"):format(z.name, t8.total[k]) end
 print(head .. "   R_e (%)")
 local pct = function(v) return v == v and ("%5.1f"):format(100 * v) or "    -" end
-local next_time, k, read = from, 0, 0
-while true do
-  local file = frames .. ("%05d.h5"):format(k)
-  local fh = io.open(file, "rb")
-  if not fh then break end
-  fh:close()
+local files = seg.frame_files(run)
+if #files == 0 then error("lbox_zones: no frames at " .. run:gsub("%.h5$", ".frames/") .. "00000.h5 (is run the .h5 file of a run?)") end
+local next_time, read = from, 0
+for _, file in ipairs(files) do
   local frame = scc.read_frame(file, { "position", "kind", "body" })
   if frame.time >= next_time - 1e-9 then
     local res = seg.zones(seg.frame_particles(frame, 3), zones, { spacing = spacing })
@@ -55,10 +52,8 @@ while true do
     read = read + 1
     repeat next_time = next_time + every until next_time > frame.time + 1e-9 or every == 0
   end
-  k = k + 1
 end
-if k == 0 then error("lbox_zones: no frames at " .. frames .. "00000.h5 (is run the .h5 file of a run?)") end
-print(("%d of %d frames read; R_e of the paper (Table 9, No. 1): SI/DPMP %.1f %%, DPMP %.1f %%"):format(read, k,
+print(("%d of %d frames read; R_e of the paper (Table 9, No. 1): SI/DPMP %.1f %%, DPMP %.1f %%"):format(read, #files,
       paper.table9[1].si_dpmp, paper.table9[1].dpmp))
 if csv_path ~= "" then
   local f = assert(io.open(csv_path, "w"))

@@ -22,19 +22,6 @@ if not (spacing > 0) then error("table8: spacing: expected > 0 (m), got " .. tos
 local zones = seg.lbox_zones{ options = { dim = 3, zones = lbox.defaults.zones } }
 local t8 = paper.table8
 
--- The last frame of a run: <run>.frames/NNNNN.h5 with the highest NNNNN.
-local function last_frame(run)
-  local dir = run:gsub("%.h5$", ".frames/")
-  local k = 0
-  while true do
-    local fh = io.open(dir .. ("%05d.h5"):format(k), "rb")
-    if not fh then break end
-    fh:close()
-    k = k + 1
-  end
-  return k > 0 and dir .. ("%05d.h5"):format(k - 1) or nil
-end
-
 local function exists(path)
   local fh = io.open(path, "rb")
   if fh then fh:close() end
@@ -52,7 +39,8 @@ for item in list:gmatch("[^,]+") do
     error("table8: runs: expected method:file with method si_dpmp or dpmp, got '" .. item .. "'")
   end
   if not run:match("%.h5$") then error("table8: runs: '" .. run .. "' is not a run's .h5 file") end
-  local frame_file = exists(run) and last_frame(run) or nil
+  local files = exists(run) and seg.frame_files(run) or {}
+  local frame_file = files[#files]
   if not frame_file then
     print(("%-8s %-44s %7s  %-7s"):format(method, run, "-", "missing"))
   else

@@ -101,13 +101,21 @@ local function run(n)
   end
   -- The near field: the mean velocity over rings round the axis against the Stokes solution's
   -- circle mean u_b + A ln(rho / R), A = F / (4 pi eta): the slope A_sim from the rings' means.
-  local vx = scene:field("vx", "fluid")
-  local ring, cnt = {}, {}
-  for k = 1, 6 do ring[k], cnt[k] = 0, 0 end
+  -- One pass over the rings serves this mean and the modes below (ur, ut: 2 <u_r cos>, -2 <u_theta sin>;
+  -- rs: the sum of the radii, for each ring's mean radius).
+  local vx, vy = scene:field("vx", "fluid"), scene:field("vy", "fluid")
+  local ring, cnt, ur, ut, rs = {}, {}, {}, {}, {}
+  for k = 1, 6 do ring[k], cnt[k], ur[k], ut[k], rs[k] = 0, 0, 0, 0, 0 end
   for i = 1, #pos do
-    local r = math.sqrt((pos[i][1] - x0) ^ 2 + (pos[i][2] - x0) ^ 2)
+    local dx, dy = pos[i][1] - x0, pos[i][2] - x0
+    local r = math.sqrt(dx * dx + dy * dy)
     local k = math.floor((r - R) / l0 + 0.5)
-    if k >= 1 and k <= 6 then ring[k], cnt[k] = ring[k] + vx[i], cnt[k] + 1 end
+    if k >= 1 and k <= 6 then
+      local c, sn = dx / r, dy / r
+      ring[k], cnt[k], rs[k] = ring[k] + vx[i], cnt[k] + 1, rs[k] + r
+      ur[k] = ur[k] + 2 * (vx[i] * c + vy[i] * sn) * c
+      ut[k] = ut[k] - 2 * (-vx[i] * sn + vy[i] * c) * sn
+    end
   end
   local rings = {}
   for k = 1, 6 do
@@ -131,26 +139,16 @@ local function run(n)
   -- cos(theta) mode of u_r and sin(theta) mode of -u_theta (2 <u cos>, 2 <u sin>) are printed
   -- beside these with the exact A: the radial one shows how much fluid crosses the hole's edge.
   do
-    local vy = scene:field("vy", "fluid")
     local A_ex = rho * f * L * L / (4 * math.pi * eta)
     local lines = {}
     for k = 1, 4 do
-      local cr, ct, m, rsum = 0, 0, 0, 0
-      for i = 1, #pos do
-        local dx, dy = pos[i][1] - x0, pos[i][2] - x0
-        local r = math.sqrt(dx * dx + dy * dy)
-        if math.floor((r - R) / l0 + 0.5) == k then
-          local c, sn = dx / r, dy / r
-          local ur, ut = vx[i] * c + vy[i] * sn, -vx[i] * sn + vy[i] * c
-          cr, ct, m, rsum = cr + 2 * ur * c, ct - 2 * ut * sn, m + 1, rsum + r
-        end
-      end
+      local m = cnt[k]
       if m > 0 then
-        local rr = rsum / m
+        local rr = rs[k] / m
         local lg = math.log(rr / R)
         lines[#lines + 1] = string.format("    rho = %.2f l0 (%d particles): u_r mode %.3g (Stokes %.3g), u_theta mode %.3g (Stokes %.3g) mm/s",
-          rr / l0, m, 1e3 * cr / m, 1e3 * A_ex * (lg - 0.5 + R * R / (2 * rr * rr)),
-          1e3 * ct / m, 1e3 * A_ex * (lg + 0.5 - R * R / (2 * rr * rr)))
+          rr / l0, m, 1e3 * ur[k] / m, 1e3 * A_ex * (lg - 0.5 + R * R / (2 * rr * rr)),
+          1e3 * ut[k] / m, 1e3 * A_ex * (lg + 0.5 - R * R / (2 * rr * rr)))
       end
     end
     print("  near-field modes (Stokes: the inner solution with the exact A, zero at the bar's surface):")

@@ -84,7 +84,9 @@ scc.test("from a frame file (scc.read_frame): the same set as from the scene, wa
   scene:add_body("ca", { { 0.015, 0.015 }, { 0.025, 0.015 } })
   scene:add_particles("mortar", { 0.005, 0.005, 0.015, 0.005, 0.025, 0.005, 0.035, 0.005, 0.035, 0.015 })
   local r = scene:run{ t_end = 0.003, output = out, every = 0.001, progress = false }
-  local frame = scc.read_frame(("%s.frames/%05d.h5"):format(out:gsub("%.h5$", ""), r.frames - 1), { "position", "kind", "body" })
+  local files = seg.frame_files(out)
+  E.equal(#files, r.frames, "segregation.frame_files: every frame the run wrote")
+  local frame = scc.read_frame(files[#files], { "position", "kind", "body" })
   near(frame.time, r.time, 1e-12, "the last frame is the final state")
   E.equal(frame.fields.velocity, nil, "only the fields asked for are read")
   E.equal(frame.components.position, 3, "positions have three components, also in 2D")
