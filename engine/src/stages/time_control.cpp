@@ -26,8 +26,11 @@ double Scene::Impl::choose_dt() {
   // At rest (the first step) the velocity limit says nothing and dt_max alone would rule: bound dt
   // also by the acceleration, dt <= courant sqrt(l0 / |a|): a particle starting from rest moves at
   // most courant^2 l0 in one step (docs/stability.md). No effect while dt_max is below it (defaults).
+  // Its number is courant_acceleration when set: a small courant then bounds the step of a fast
+  // flow alone, and a slow one (a deposit creeping at mm/s) may take up to dt_max.
   const double acc = (def.gravity + def.body_force).norm();
-  if (acc > 0) dt = std::min(dt, def.courant * std::sqrt(def.spacing / acc));
+  const double c_acc = def.courant_acceleration > 0 ? def.courant_acceleration : def.courant;
+  if (acc > 0) dt = std::min(dt, c_acc * std::sqrt(def.spacing / acc));
   if (dt < def.dt_min) {
     char buf[200];
     std::snprintf(buf, sizeof buf, "time step %.3g s fell below dt_min = %.3g s at t = %.6g s (max speed %.3g m/s)",
