@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Convergence with resolution and its cost (issue 10; scripts/studies/convergence.sh writes the CSV).
 
-    python3 scripts/plot/convergence.py results/convergence/runs.csv [--png PNG] [--no-png]
+    python3 scripts/plot/convergence.py docs/data/convergence_runs.csv [--png PNG] [--no-png]
 
 For each case (slump, lbox), concrete and quantity (slump: SF, t500, SL, time to rest; L-box:
 h_I..h_IV, front, time to rest) the values at each spacing, coarse to fine. Reference value:

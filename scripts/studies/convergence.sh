@@ -9,7 +9,9 @@
 #   SCC_CONV_LBOX="25 20 14 10"   L-box SPMP spacings, mm (an empty list: none)
 #   SCC_CONV_SERIES="1 2"         concretes
 #   SCC_CONV_JOBS=1               runs side by side (each on 1 thread)
-#   SCC_CONV_OUT=results/convergence   where the CSV, the logs and the runs go
+#   SCC_CONV_CSV=docs/data/convergence_runs.csv   the runs' rows (tracked: the levels of earlier
+#                                  sessions stay in it, as docs/convergence.md's tables do)
+#   SCC_CONV_OUT=results/convergence   where the logs, the runs and their checkpoints go
 #   SCC_CONV_PNG=docs/img/convergence.png
 #   SCCFLOW=build/sccflow
 # A run already in the CSV is not run again (delete its row or the CSV to redo it): the study can
@@ -24,8 +26,8 @@ slump_levels=${SCC_CONV_SLUMP-20 14 10 7}
 lbox_levels=${SCC_CONV_LBOX-25 20 14 10}
 series_list=${SCC_CONV_SERIES:-1 2}
 jobs=${SCC_CONV_JOBS:-1}
-csv=$out/runs.csv
-mkdir -p "$out/logs"
+csv=${SCC_CONV_CSV:-docs/data/convergence_runs.csv}
+mkdir -p "$out/logs" "$(dirname "$csv")"
 [ -x "$bin" ] || { echo "convergence.sh: no sccflow binary at $bin (build first, or set SCCFLOW)" >&2; exit 2; }
 header="case,series,spacing_mm,particles,stopped,t_stop_s,sf_mm,t500_s,slump_cm,h1_mm,h2_mm,h3_mm,h4_mm,front_mm,steps,wall_s,engine"
 if [ ! -f "$csv" ]; then echo "$header" >"$csv"; fi
