@@ -34,7 +34,7 @@ namespace scc {
   X(double, surface_count, 0.85, "-", open_closed(0, 1), "... and the neighbour count < this share of N0")        \
   X(double, surface_hysteresis, 0.1, "-", closed(0, 0.5),                                                          \
     "h: a fluid particle on the free surface last step stays on it while n* < min(beta + h, 1) n0 and its neighbour count < (surface_count + h) N0 (no flag that chatters from step to step); 0: none") \
-  X(double, courant, 0.2, "-", open_closed(0, 1), "dt <= courant l0 / |u|max and <= courant_acceleration sqrt(l0 / |g + f|)") \
+  X(double, courant, 0.2, "-", open_closed(0, 1), "dt <= courant l0 / |u|max and <= c sqrt(l0 / |g + f|), c = courant_acceleration or else courant") \
   X(double, courant_acceleration, 0.0, "-", closed(0, 1),                                                        \
     "the number of the acceleration bound dt <= c sqrt(l0 / |g + f|) (stability of the pressure predictor); 0: courant") \
   X(double, dt_max, 1e-3, "s", positive(), "largest time step")                                                    \
