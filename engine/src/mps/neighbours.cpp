@@ -18,8 +18,8 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
   ++generation_;
   count_.assign(n, 0);
   start_.assign(n, 0);
+  owner_.assign(n, 0);
   pairs_ = 0;
-  chunk_ = 1;
   if (n == 0) return;
 
   // Grid bounds: the period along periodic axes, the bounding box of targets elsewhere.
@@ -124,22 +124,23 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
   };
 
   // Each thread takes a contiguous block of particles and appends their lists to its own buffer,
-  // which then holds them (start and count per particle; no copy into one array: that copy doubled
-  // the lists' memory, about 600 bytes per particle in 3D). A second pass, if asked, gives lists
-  // to the `second` particles that turned up in a first-pass list.
+  // which then holds them (start and count per particle, and the buffer's number in owner_; no
+  // copy into one array: that copy doubled the lists' memory, about 600 bytes per particle in 3D).
+  // The blocks are cut so that each holds the same number of lists to build, not of particles:
+  // a scene's particles come in runs of one kind (the L-box: 35k wall particles, then 24k fluid),
+  // and halves by index gave one thread every fluid list (the 10 mm L-box's build ran on one
+  // core). A second pass, if asked, gives lists to the `second` particles that turned up in a
+  // first-pass list, cut the same way.
   int nthreads = 1;
 #ifdef _OPENMP
   nthreads = omp_get_max_threads();
 #endif
-  const std::size_t chunk = (n + nthreads - 1) / nthreads;
-  chunk_ = chunk;
+  nthreads = std::clamp(nthreads, 1, 255);
   // Scratch kept between builds (a fresh allocation of this size is a page fault per 4 kB).
   auto& buf = buf_;
   buf.resize(nthreads);
   auto& count = count_;
   auto& start = start_;
-  count.assign(n, 0);
-  start.assign(n, 0);
   const bool with_near = near_radius > 0 && near_radius < radius;
   const double near2 = near_radius * near_radius;
   if (with_near) {
@@ -150,7 +151,19 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
   } else {
     near_buf_.clear();
   }
+  std::vector<std::size_t> cut(nthreads + 1, n);
   auto pass = [&](const std::uint8_t* mask) {
+    // cut[t] .. cut[t + 1]: thread t's block, each with about the same number of masked particles.
+    std::size_t total = 0;
+    for (std::size_t i = 0; i < n; ++i) total += mask[i] != 0;
+    cut[0] = 0;
+    std::size_t seen = 0;
+    int t_next = 1;
+    for (std::size_t i = 0; i < n && t_next < nthreads; ++i) {
+      seen += mask[i] != 0;
+      while (t_next < nthreads && seen * nthreads >= total * t_next) cut[t_next++] = i + 1;
+    }
+    for (; t_next <= nthreads; ++t_next) cut[t_next] = n;
 #pragma omp parallel num_threads(nthreads)
     {
       int t = 0;
@@ -161,10 +174,10 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
       // With sub-lists a pair is found as the key 2 j + (within near_radius): sorted by j as the
       // indices are, and the distance is tested once (the sub-list had tested every pair again).
       std::vector<std::uint64_t> keys;
-      const std::size_t i_end = std::min(n, (t + 1) * chunk);
-      for (std::size_t i = std::min(n, t * chunk); i < i_end; ++i)
+      for (std::size_t i = cut[t]; i < cut[t + 1]; ++i)
         if (mask[i]) {
           const std::size_t first = b.size();
+          owner_[i] = static_cast<std::uint8_t>(t);
           if (with_near) {
             keys.clear();
             visit(i, [&](std::int32_t j, double d2) {
@@ -195,10 +208,8 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
     std::vector<std::uint8_t> more(n, 0);
     for (std::size_t i = 0; i < n; ++i)
       if (query[i])
-        for (std::int64_t k = 0; k < count[i]; ++k) {
-          const auto j = buf[i / chunk][start[i] + k];
+        for (const std::int32_t j : of(i))
           if (second[j] && !query[j]) more[j] = 1;
-        }
     pass(more.data());
   }
   pairs_ = 0;
@@ -210,14 +221,14 @@ void NeighbourList::drop_targets(std::span<const std::uint8_t> drop) {
   ++generation_;
   pairs_ = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    std::int32_t* list = buf_[i / chunk_].data() + start_[i];
+    std::int32_t* list = buf_[owner_[i]].data() + start_[i];
     std::int64_t out = 0;
     for (std::int64_t k = 0; k < count_[i]; ++k)
       if (!drop[list[k]]) list[out++] = list[k];
     count_[i] = out;
     pairs_ += static_cast<std::size_t>(out);
     if (!near_buf_.empty()) {
-      std::int32_t* nl = near_buf_[i / chunk_].data() + near_start_[i];
+      std::int32_t* nl = near_buf_[owner_[i]].data() + near_start_[i];
       std::int64_t nout = 0;
       for (std::int64_t k = 0; k < near_count_[i]; ++k)
         if (!drop[nl[k]]) nl[nout++] = nl[k];

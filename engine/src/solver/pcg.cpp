@@ -50,13 +50,43 @@ class Partials {
   std::vector<double> v_;
 };
 
-// y_c = (A x_c)_i for the k interleaved columns of x.
-inline void row_product(const CsrView& A, long i, const double* x, int k, double* y) {
-  for (int e = A.outer[i]; e < A.outer[i + 1]; ++e) {
+// y_c = (A x_c)_i for the k interleaved columns of x, each summed in four lanes: entries
+// e = 0, 1, 2, 3 mod 4 of the row, added at the end as (l0 + l1) + (l2 + l3). With one chain of
+// additions per column the PPE's product waited on each gathered load (a row of 123 entries took
+// about 1.5 cycles an entry on 1 thread, and 2 threads ran only 1.2 times as fast as 1); four
+// chains overlap them (the 30k PPE 1.2x faster on 2 threads, docs/benchmarks.md). Every width
+// sums in the same order, so k columns at once still give the bits of one at a time.
+// W: the width as a compile-time constant (the lanes then live in registers) or kMaxWidth for
+// a width known only at run time.
+template <int W>
+[[gnu::always_inline]] inline void row_lanes(const CsrView& A, long i, const double* x, int k, double* y) {
+  double l[4][W] = {};
+  int e = A.outer[i];
+  const int end = A.outer[i + 1];
+  for (; e + 3 < end; e += 4)
+    for (int m = 0; m < 4; ++m) {
+      const double a = A.values[e + m];
+      const double* xj = x + static_cast<long>(A.inner[e + m]) * k;
+      for (int c = 0; c < k; ++c) l[m][c] += a * xj[c];
+    }
+  // The last 0-3 entries into lanes 0, 1, 2 (fixed indices: a lane picked at run time would
+  // keep the lanes in memory instead of registers).
+  auto tail = [&](double* lane) {
     const double a = A.values[e];
     const double* xj = x + static_cast<long>(A.inner[e]) * k;
-    for (int c = 0; c < k; ++c) y[c] += a * xj[c];
-  }
+    for (int c = 0; c < k; ++c) lane[c] += a * xj[c];
+    ++e;
+  };
+  if (e < end) tail(l[0]);
+  if (e < end) tail(l[1]);
+  if (e < end) tail(l[2]);
+  for (int c = 0; c < k; ++c) y[c] += (l[0][c] + l[1][c]) + (l[2][c] + l[3][c]);
+}
+
+template <class K>
+[[gnu::always_inline]] inline void row_product(const CsrView& A, long i, const double* x, K kk, double* y) {
+  if constexpr (std::is_same_v<K, int>) row_lanes<kMaxWidth>(A, i, x, kk, y);
+  else row_lanes<K::value>(A, i, x, K::value, y);
 }
 
 // q = A p and pq_c = p_c . q_c.
@@ -67,7 +97,7 @@ void spmv_dot(const CsrView& A, const Blocks& bl, const double* p, double* q, K 
     double acc[kMaxWidth] = {};
     for (long i = r0; i < r1; ++i) {
       double y[kMaxWidth] = {};
-      row_product(A, i, p, k, y);
+      row_product(A, i, p, kk, y);
       for (int c = 0; c < k; ++c) {
         q[i * k + c] = y[c];
         acc[c] += p[i * k + c] * y[c];
@@ -87,7 +117,7 @@ void residual(const CsrView& A, const Blocks& bl, const Eigen::MatrixXd& B, cons
     double acc[kMaxWidth] = {};
     for (long i = r0; i < r1; ++i) {
       double y[kMaxWidth] = {};
-      row_product(A, i, x, k, y);
+      row_product(A, i, x, kk, y);
       for (int c = 0; c < k; ++c) {
         const double v = B(i, cols[c]) - y[c];
         r[i * k + c] = v;

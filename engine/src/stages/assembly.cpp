@@ -19,7 +19,9 @@ const RowCaps& Scene::Impl::row_caps() {
   caps.fluid.assign(n, 0);
   caps.ppe.assign(n, 0);
   const long nl = static_cast<long>(n);
-#pragma omp parallel for schedule(static)
+  // Dynamic: a scene's fluid comes in one run of indices (walls first), and halves by index
+  // left one thread idle (docs/benchmarks.md, session 13).
+#pragma omp parallel for schedule(dynamic, 256)
   for (long i = 0; i < nl; ++i) {
     std::int32_t f = 0, q = 0;
     for (auto j : nbr.of(i)) {

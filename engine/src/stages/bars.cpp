@@ -130,7 +130,9 @@ int Scene::Impl::bar_guard() {
   const double h_min = 0.3 * def.spacing;
   const long n = static_cast<long>(p.size());
   int count = 0;
-#pragma omp parallel for schedule(static) reduction(+ : count)
+  // Dynamic: a scene's fluid comes in one run of indices (walls first), and halves by index
+  // left one thread idle (docs/benchmarks.md, session 13).
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : count)
   for (long i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
     for (const auto& b : bar_refs) {

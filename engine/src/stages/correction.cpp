@@ -70,7 +70,9 @@ Vec3 Scene::Impl::pressure_gradient(std::size_t i, const std::vector<Vec3>& pos,
 void Scene::Impl::correct(double dt) {
   const long n = static_cast<long>(p.size());
   const bool incremental = !grad_old.empty();
-#pragma omp parallel for schedule(static)
+  // Dynamic: a scene's fluid comes in one run of indices (walls first), and halves by index
+  // left one thread idle (docs/benchmarks.md, session 13).
+#pragma omp parallel for schedule(dynamic, 256)
   for (long i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
     // Members of a rigid body need no anti-clustering term: they cannot cluster.

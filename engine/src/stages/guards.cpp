@@ -37,7 +37,9 @@ int Scene::Impl::collision_guard(double dt, std::vector<Vec3>& pos, std::vector<
     if (w.def.contact > 0) reach = std::max(reach, def.collision_distance * w.def.contact);
   const bool near = reach <= std::max(def.re_density, 1.5) * def.spacing;
   int count = 0;
-#pragma omp parallel for schedule(static) reduction(+ : count)
+  // Dynamic: a scene's fluid comes in one run of indices (walls first), and halves by index
+  // left one thread idle (docs/benchmarks.md, session 13).
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : count)
   for (long i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
     for (auto j : near ? nbr.near(i) : nbr.of(i)) {
@@ -124,7 +126,9 @@ double Scene::Impl::wall_push(std::size_t i, std::int32_t& jw) const {
 int Scene::Impl::surface_guard() {
   const long n = static_cast<long>(p.size());
   int count = 0;
-#pragma omp parallel for schedule(static) reduction(+ : count)
+  // Dynamic: a scene's fluid comes in one run of indices (walls first), and halves by index
+  // left one thread idle (docs/benchmarks.md, session 13).
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : count)
   for (long i = 0; i < n; ++i) {
     // Members of rigid bodies: their positions come from the pose (body_wall_guard, after it).
     if (p.kind[i] != ParticleKind::fluid || p.body[i] >= 0) continue;

@@ -33,7 +33,9 @@ void Scene::Impl::free_surface() {
   const double beta_stay = std::min(beta + def.surface_hysteresis, 1.0);
   const double cmin_stay = (def.surface_count + def.surface_hysteresis) * lc.count0;
   const long n = static_cast<long>(p.size());
-#pragma omp parallel for schedule(static)
+  // Dynamic: a scene's fluid comes in one run of indices (walls first), and halves by index
+  // left one thread idle (docs/benchmarks.md, session 13).
+#pragma omp parallel for schedule(dynamic, 256)
   for (long i = 0; i < n; ++i) {
     if (p.kind[i] == ParticleKind::dummy || !p.active[i] || bar_particle(i)) {
       p.surface[i] = 0;

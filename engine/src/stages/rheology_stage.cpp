@@ -48,7 +48,9 @@ double Scene::Impl::shear_rate_of(std::size_t i, const std::vector<Vec3>& vel, d
 void Scene::Impl::compute_rheology(double dt) {
   const long n = static_cast<long>(p.size());
   const bool lagged_rate = any_plugs && def.plug_rate == "predictor";
-#pragma omp parallel for schedule(static)
+  // Dynamic: a scene's fluid comes in one run of indices (walls first), and halves by index
+  // left one thread idle (docs/benchmarks.md, session 13).
+#pragma omp parallel for schedule(dynamic, 256)
   for (long i = 0; i < n; ++i) {
     if (p.kind[i] != ParticleKind::fluid) continue;
     double sw = 0, swp = 0;

@@ -24,14 +24,14 @@ class NeighbourList {
              std::span<const std::uint8_t> second = {}, double near_radius = 0);
 
   std::span<const std::int32_t> of(std::size_t i) const {
-    return {buf_[i / chunk_].data() + start_[i], static_cast<std::size_t>(count_[i])};
+    return {buf_[owner_[i]].data() + start_[i], static_cast<std::size_t>(count_[i])};
   }
   // The pairs within near_radius at the build (all of of(i) if the build had none), in the order
   // of of(i): a sum over them equals the sum over of(i) of terms that vanish beyond near_radius.
   // (0 < near_radius < radius: each particle also gets this sub-list, for operators of shorter reach.)
   std::span<const std::int32_t> near(std::size_t i) const {
     if (near_buf_.empty()) return of(i);
-    return {near_buf_[i / chunk_].data() + near_start_[i], static_cast<std::size_t>(near_count_[i])};
+    return {near_buf_[owner_[i]].data() + near_start_[i], static_cast<std::size_t>(near_count_[i])};
   }
   std::size_t pairs() const { return pairs_; }
   // Drops every entry j with drop[j] != 0 from every list, keeping the order (one pass over the
@@ -45,12 +45,13 @@ class NeighbourList {
   // cell list scratch
   std::vector<std::int32_t> cell_of_, cell_start_, sorted_;
   // The lists: particle i's list is count_[i] entries from start_[i] in the buffer of the thread
-  // that built it, buf_[i / chunk_] (kept between builds: no allocation once they are large enough).
+  // that built it, buf_[owner_[i]] (kept between builds: no allocation once they are large enough).
   std::vector<std::vector<std::int32_t>> buf_;
   std::vector<std::int64_t> count_, start_;
+  std::vector<std::uint8_t> owner_;
   std::vector<std::vector<std::int32_t>> near_buf_;  // the near sub-lists, laid out as buf_; empty: none
   std::vector<std::int64_t> near_count_, near_start_;
-  std::size_t chunk_ = 1, pairs_ = 0;
+  std::size_t pairs_ = 0;
   std::uint64_t generation_ = 0;
 };
 
