@@ -11,6 +11,34 @@
 
 namespace scc::mps {
 
+namespace {
+// Sorts v by merging its ascending runs pairwise (natural merge sort). A particle's candidates come
+// cell by cell, each cell's in index order, and particles are mostly numbered along the lattice
+// they were made on, so a list is a few long runs: this costs n log(runs), where std::sort's
+// insertion pass moved entries one slot at a time (a quarter of the build in perf).
+void sort_runs(std::vector<std::uint64_t>& v, std::vector<std::uint64_t>& scratch, std::vector<std::size_t>& runs) {
+  const std::size_t n = v.size();
+  runs.clear();
+  runs.push_back(0);
+  for (std::size_t k = 1; k < n; ++k)
+    if (v[k] < v[k - 1]) runs.push_back(k);
+  runs.push_back(n);
+  scratch.resize(n);
+  while (runs.size() > 2) {
+    std::size_t out = 0;
+    for (std::size_t r = 0; r + 1 < runs.size(); r += 2) {
+      const std::size_t a = runs[r], b = runs[r + 1], c = r + 2 < runs.size() ? runs[r + 2] : b;
+      std::merge(v.begin() + a, v.begin() + b, v.begin() + b, v.begin() + c, scratch.begin() + a);
+      runs[out++] = a;
+      if (r + 2 >= runs.size()) break;
+    }
+    runs[out++] = n;
+    runs.resize(out);
+    v.swap(scratch);
+  }
+}
+}  // namespace
+
 void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_t> query,
                           std::span<const std::uint8_t> target, double radius, const Domain& domain,
                           std::span<const std::uint8_t> second, double near_radius) {
@@ -106,12 +134,30 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
         else if (y < 0 || y >= dims[1]) continue;
         const double gzy = gz + gap2(1, cy);
         if (gzy >= r2) continue;
+        const long row = (long(z) * dims[1] + y) * dims[0];
+        if (!domain.periodic[0]) {
+          // The cells of this row within reach are a run cx = xa .. xb (the gap grows away from
+          // the particle's own cell), whose particles lie contiguous in sorted_: one loop over
+          // them instead of one per cell (the same pairs in the same order; the build was
+          // dominated by the 125 cells' loop overhead, not by the distance tests).
+          int xa = std::max(range[0][0], 0), xb = std::min(range[0][1], dims[0] - 1);
+          while (xa <= xb && gzy + gap2(0, xa) >= r2) ++xa;
+          while (xb >= xa && gzy + gap2(0, xb) >= r2) --xb;
+          if (xa > xb) continue;
+          for (std::int32_t s = cell_start_[row + xa]; s < cell_start_[row + xb + 1]; ++s) {
+            const std::int32_t j = sorted_[s];
+            if (std::size_t(j) == i) continue;
+            const double d2 = domain.delta(p, pos[j]).squaredNorm();
+            if (d2 < r2) f(j, d2);
+          }
+          continue;
+        }
         for (int cx = range[0][0]; cx <= range[0][1]; ++cx) {
           int x = cx;
           if (domain.periodic[0] && dims[0] >= 2 * reach + 1) x = (x % dims[0] + dims[0]) % dims[0];
           else if (x < 0 || x >= dims[0]) continue;
           if (gzy + gap2(0, cx) >= r2) continue;
-          const long c = (long(z) * dims[1] + y) * dims[0] + x;
+          const long c = row + x;
           for (std::int32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
             const std::int32_t j = sorted_[s];
             if (std::size_t(j) == i) continue;
@@ -173,7 +219,8 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
       auto& b = buf[t];
       // With sub-lists a pair is found as the key 2 j + (within near_radius): sorted by j as the
       // indices are, and the distance is tested once (the sub-list had tested every pair again).
-      std::vector<std::uint64_t> keys;
+      std::vector<std::uint64_t> keys, scratch;
+      std::vector<std::size_t> runs;
       for (std::size_t i = cut[t]; i < cut[t + 1]; ++i)
         if (mask[i]) {
           const std::size_t first = b.size();
@@ -184,7 +231,7 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
               keys.push_back(2 * static_cast<std::uint64_t>(j) + (d2 < near2 ? 1 : 0));
             });
             // Sorted lists: CSR matrices need sorted columns; sums do not depend on the cell layout.
-            std::sort(keys.begin(), keys.end());
+            sort_runs(keys, scratch, runs);
             auto& nb = near_buf_[t];
             near_start_[i] = static_cast<std::int64_t>(nb.size());
             for (const std::uint64_t k : keys) {

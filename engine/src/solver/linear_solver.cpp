@@ -31,20 +31,29 @@ class Cg final : public LinearSolver {
   using LinearSolver::solve;
   Result solve(const CsrView& A, const Eigen::MatrixXd& B, Eigen::MatrixXd& X, const std::string& what) override {
     const detail::Blocks blocks(A.rows);
+    detail::Preconditioner* one_level = &jacobi_;
     if (!group_.empty()) {
       block_.setup(A, blocks, group_);
-      return to_result(detail::pcg(A, B, X, block_, blocks, s_.tolerance, s_.max_iterations, "cg", what));
+      one_level = &block_;
+    } else {
+      jacobi_.setup(A, blocks);
     }
-    jacobi_.setup(A, blocks);
-    return to_result(detail::pcg(A, B, X, jacobi_, blocks, s_.tolerance, s_.max_iterations, "cg", what));
+    detail::Preconditioner* M = one_level;
+    if (!cell_.empty()) {
+      two_level_.setup(A, blocks, cell_, *one_level);
+      M = &two_level_;
+    }
+    return to_result(detail::pcg(A, B, X, *M, blocks, s_.tolerance, s_.max_iterations, "cg", what));
   }
   void set_row_groups(std::vector<int> group) override { group_ = std::move(group); }
+  void set_coarse_cells(std::vector<int> cell) override { cell_ = std::move(cell); }
 
  private:
   Settings s_;
   detail::Jacobi jacobi_;
   detail::BlockJacobi block_;
-  std::vector<int> group_;
+  detail::TwoLevel two_level_;
+  std::vector<int> group_, cell_;
 };
 
 // Eigen's incomplete Cholesky (Lin and More 1999) with AMD ordering, applied column by column.

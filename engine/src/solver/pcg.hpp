@@ -21,6 +21,8 @@
 #include <omp.h>
 #endif
 
+#include <Eigen/SparseCholesky>
+
 #include "scc/solver/linear_solver.hpp"
 
 namespace scc::solver::detail {
@@ -91,6 +93,26 @@ class BlockJacobi final : public Preconditioner {
   std::vector<int> start_;
   std::vector<long> offset_;    // where group g's dense inverse (k x k, row-major) starts in dense_
   std::vector<double> dense_;
+};
+
+// The two-level (balancing) preconditioner of two_level.cpp: a coarse space of cells (cell[i]
+// >= 0, ids 0 .. m-1, every cell holding a row) on top of a one-level preconditioner `inner`,
+// which the caller sets up on the same matrix first and keeps alive.
+class TwoLevel final : public Preconditioner {
+ public:
+  void setup(const CsrView& A, const Blocks& blocks, const std::vector<int>& cell, Preconditioner& inner);
+  void apply(const Blocks& blocks, const double* r, double* z, int k) override;
+  int cells() const { return m_; }
+
+ private:
+  Preconditioner* inner_ = nullptr;
+  int m_ = 0;
+  std::vector<int> cell_;                    // row -> cell
+  std::vector<int> cell_start_, cell_rows_;  // rows of cell a: cell_rows_[cell_start_[a] .. cell_start_[a + 1])
+  std::vector<int> az_start_, az_cell_;      // A Z by rows
+  std::vector<double> az_val_;
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> coarse_;
+  std::vector<double> t_, s_, u_, partial_;  // scratch of apply()
 };
 
 struct PcgOutcome {

@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cstring>
+#include <cmath>
 #include <limits>
+#include <unordered_map>
 
 #include "scc/core/error.hpp"
 #include "scc/mps/kernel.hpp"
@@ -84,6 +86,24 @@ void Scene::Impl::end_rows(LinearSystem& sys) const {
   }
   outer[m] = end;
   sys.A.data().resize(end);  // no reallocation: smaller than the room
+}
+
+std::vector<int> Scene::Impl::coarse_cells(const std::vector<std::int32_t>& rows) const {
+  std::vector<int> cell;
+  if (def.coarse_cell <= 0 || static_cast<long>(rows.size()) < def.coarse_rows) return cell;
+  const double h = def.coarse_cell * def.spacing;
+  cell.resize(rows.size());
+  std::unordered_map<std::int64_t, int> id;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const Vec3& x = p.position[rows[r]];
+    // 21 bits an axis: 2 million cells along each, far beyond any scene.
+    std::int64_t key = 0;
+    for (int k = 0; k < 3; ++k)
+      key = (key << 21) | (static_cast<std::int64_t>(std::floor(x[k] / h)) & ((std::int64_t(1) << 21) - 1));
+    const auto [it, fresh] = id.emplace(key, static_cast<int>(id.size()));
+    cell[r] = it->second;
+  }
+  return cell;
 }
 
 }  // namespace scc

@@ -195,6 +195,9 @@ void Scene::Impl::solve_pressure(double dt, StepReport& rep) {
     const double eps = 1e-10 * A.diagonal().maxCoeff();
     for (long r = 0; r < m; ++r) A.coeffRef(r, r) += eps;
   }
+  // Two-level preconditioner (coarse_cell): not for a closed container, whose constant mode, the
+  // regularisation's 1e-10 alone, lies in the coarse space (E would be singular to round-off).
+  pressure_solver->set_coarse_cells(!dirichlet && alpha == 0 ? std::vector<int>{} : coarse_cells(rows));
   const auto res = pressure_solver->solve(A, B, X, "pressure");
   rep.pressure_iterations = res.iterations;
   rep.pressure_residual = res.residual;

@@ -180,6 +180,7 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
     for (long r = 0; r < m; ++r) group[r] = p.body[rows[r]];
   }
   solver.set_row_groups(std::move(group));
+  solver.set_coarse_cells(coarse_cells(rows));
   const auto res = solver.solve(A, B, X, "viscosity");
   rep.viscosity_iterations = res.iterations;
   rep.viscosity_residual = res.residual;

@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -381,4 +382,82 @@ TEST_CASE("block Jacobi: 1 and 2 threads give the same bits") {
   }
   CHECK(r1.iterations == r2.iterations);
   CHECK(X1 == X2);
+}
+
+namespace {
+// 3D 7-point operator whose coefficient jumps by `contrast` between slabs of 4 planes (a viscosity
+// of pre-yield against yielded concrete), plus a diagonal shift; cells: cubes of c^3 nodes.
+SparseMatrix jumping_3d(int n, double contrast, double shift, int c, std::vector<int>& cell) {
+  std::vector<Eigen::Triplet<double>> t;
+  auto id = [n](int i, int j, int k) { return (i * n + j) * n + k; };
+  auto coef = [&](int i) { return (i / 4) % 2 ? contrast : 1.0; };
+  cell.assign(static_cast<std::size_t>(n) * n * n, 0);
+  const int nc = (n + c - 1) / c;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        double d = shift * coef(i);
+        const int nb[6][3] = {{i - 1, j, k}, {i + 1, j, k}, {i, j - 1, k}, {i, j + 1, k}, {i, j, k - 1}, {i, j, k + 1}};
+        for (auto& q : nb) {
+          const double a = 0.5 * (coef(i) + coef(std::clamp(q[0], 0, n - 1)));
+          d += a;  // Dirichlet outside
+          if (q[0] >= 0 && q[0] < n && q[1] >= 0 && q[1] < n && q[2] >= 0 && q[2] < n)
+            t.emplace_back(id(i, j, k), id(q[0], q[1], q[2]), -a);
+        }
+        t.emplace_back(id(i, j, k), id(i, j, k), d);
+        cell[id(i, j, k)] = ((i / c) * nc + j / c) * nc + k / c;
+      }
+  SparseMatrix A(n * n * n, n * n * n);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+}  // namespace
+
+TEST_CASE("two-level preconditioner: the same solution in far fewer iterations, and one level again when cleared") {
+  std::vector<int> cell;
+  const auto A = jumping_3d(32, 1e3, 1e-3, 4, cell);  // 32,768 rows, 512 cells, contrast 1e3
+  const Eigen::MatrixXd B = three_rhs(A.rows());
+  Eigen::MatrixXd Xj = Eigen::MatrixXd::Zero(A.rows(), 3), Xt = Xj, Xc = Xj;
+  const auto rj = make_solver({"cg", "jacobi", 1e-10, 20000})->solve(A, B, Xj, "test");
+  auto two = make_solver({"cg", "jacobi", 1e-10, 20000});
+  two->set_coarse_cells(cell);
+  const auto rt = two->solve(A, B, Xt, "test");
+  make_solver({"cholmod", "jacobi", 1e-10, 5000})->solve(A, B, Xc, "test");
+  MESSAGE("jacobi " << rj.iterations << " iterations, two-level " << rt.iterations);
+  CHECK(rt.iterations * 2 < rj.iterations);  // 172 against 432 when written
+  CHECK((Xt - Xc).norm() / Xc.norm() < 1e-7);
+  CHECK((Xj - Xc).norm() / Xc.norm() < 1e-7);
+  two->set_coarse_cells({});
+  Eigen::MatrixXd X2 = Eigen::MatrixXd::Zero(A.rows(), 3);
+  const auto r2 = two->solve(A, B, X2, "test");
+  CHECK(r2.iterations == rj.iterations);
+  CHECK(X2 == Xj);
+  // Cells that do not fit the matrix are errors, not a silent mismatch.
+  two->set_coarse_cells(std::vector<int>(10, 0));
+  CHECK_THROWS_AS(two->solve(A, B, X2, "test"), SolverError);
+  std::vector<int> gap = cell;
+  for (auto& c : gap) c *= 2;  // every odd cell empty
+  two->set_coarse_cells(gap);
+  CHECK_THROWS_AS(two->solve(A, B, X2, "test"), SolverError);
+}
+
+TEST_CASE("two-level preconditioner with block Jacobi inside, and 1 and 2 threads give the same bits") {
+  std::vector<int> cell, group;
+  const auto A = jumping_3d(22, 1e2, 1e-2, 4, cell);  // 10,648 rows: several row blocks
+  group.assign(A.rows(), -1);
+  for (long r = 0; r + 1 < A.rows(); r += 50) group[r] = group[r + 1] = static_cast<int>(r);  // pairs
+  const Eigen::MatrixXd B = three_rhs(A.rows());
+  Eigen::MatrixXd X1 = Eigen::MatrixXd::Zero(A.rows(), 3), X2 = X1, Xc = X1;
+  Result r1, r2;
+  for (int threads : {1, 2}) {
+    const ThreadCount tc(threads);
+    auto s = make_solver({"cg", "jacobi", 1e-9, 20000});
+    s->set_row_groups(group);
+    s->set_coarse_cells(cell);
+    (threads == 1 ? r1 : r2) = s->solve(A, B, threads == 1 ? X1 : X2, "test");
+  }
+  make_solver({"cholmod", "jacobi", 1e-10, 5000})->solve(A, B, Xc, "test");
+  CHECK(r1.iterations == r2.iterations);
+  CHECK(X1 == X2);
+  CHECK((X1 - Xc).norm() / Xc.norm() < 1e-6);
 }

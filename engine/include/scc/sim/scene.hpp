@@ -61,6 +61,10 @@ namespace scc {
   X(double, solver_tolerance, 1e-6, "-", open_closed(0, 1e-2), "relative residual of the linear solves (docs/benchmarks.md: 1e-6 gives the validations of 1e-8)") \
   X(double, pressure_tolerance, 0.0, "-", closed(0, 1e-2), "relative residual of the PPE; 0: solver_tolerance")   \
   X(double, viscosity_tolerance, 0.0, "-", closed(0, 1e-2), "relative residual of the viscous step; 0: solver_tolerance") \
+  X(double, coarse_cell, 4.0, "l0", at_least(0),                                                                  \
+    "cg with jacobi: a coarse correction over cubic cells of this edge (two-level preconditioner, docs/method.md); 0: none") \
+  X(int, coarse_rows, 20000, "-", at_least(0),                                                                     \
+    "the two-level preconditioner serves systems of at least this many rows (below, its set-up costs more than it saves)") \
   X(int, amg_reuse, 10, "-", at_least(1), "amg: solves that may share one multigrid hierarchy")                  \
   X(int, solver_max_iterations, 5000, "-", above(0), "iteration limit of cg")                                     \
   X(Vec3, body_force, Vec3::Zero(), "m/s^2", finite(), "extra acceleration (a pressure-gradient stand-in for channel flows)") \

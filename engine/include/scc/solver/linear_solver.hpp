@@ -64,6 +64,11 @@ class LinearSolver {
   // Jacobi); the other kinds ignore it. Holds for the following solves until set again (an empty
   // vector: no groups). Each solve checks the size against its matrix.
   virtual void set_row_groups(std::vector<int> group) { (void)group; }
+  // Coarse cells for "cg" with "jacobi": cell[i] in 0 .. m-1 names row i's cell (every cell
+  // holding a row); the solves then take the two-level preconditioner of two_level.cpp (the
+  // one-level one plus a coarse correction over the cells). The other kinds ignore it. Holds until
+  // set again (an empty vector: one level).
+  virtual void set_coarse_cells(std::vector<int> cell) { (void)cell; }
   // The same on an Eigen matrix, seen through csr_view (compressed first if it is not).
   Result solve(const SparseMatrix& A, const Eigen::MatrixXd& B, Eigen::MatrixXd& X, const std::string& what);
 };
