@@ -3,12 +3,13 @@
 # concretes at several particle sizes, each run's results and wall time in one CSV, then the table
 # and the plot of error against wall time (scripts/plot/convergence.py: Richardson-extrapolated
 # values where three levels fall monotonically, else the finest level as the reference).
-#   scripts/studies/convergence.sh            (from the repository root; 1 thread per run)
+#   scripts/studies/convergence.sh            (from the repository root)
 # Environment (all optional):
 #   SCC_CONV_SLUMP="20 14 10 7"   slump-flow spacings, mm (issue 10's list)
 #   SCC_CONV_LBOX="25 20 14 10"   L-box SPMP spacings, mm (an empty list: none)
 #   SCC_CONV_SERIES="1 2"         concretes
-#   SCC_CONV_JOBS=1               runs side by side (each on 1 thread)
+#   SCC_CONV_JOBS=1               runs side by side (each on SCC_CONV_THREADS threads)
+#   SCC_CONV_THREADS=1            threads per run
 #   SCC_CONV_CSV=docs/data/convergence_runs.csv   the runs' rows (tracked: the levels of earlier
 #                                  sessions stay in it, as docs/convergence.md's tables do)
 #   SCC_CONV_OUT=results/convergence   where the logs, the runs and their checkpoints go
@@ -26,6 +27,7 @@ slump_levels=${SCC_CONV_SLUMP-20 14 10 7}
 lbox_levels=${SCC_CONV_LBOX-25 20 14 10}
 series_list=${SCC_CONV_SERIES:-1 2}
 jobs=${SCC_CONV_JOBS:-1}
+threads=${SCC_CONV_THREADS:-1}
 csv=${SCC_CONV_CSV:-docs/data/convergence_runs.csv}
 mkdir -p "$out/logs" "$(dirname "$csv")"
 [ -x "$bin" ] || { echo "convergence.sh: no sccflow binary at $bin (build first, or set SCCFLOW)" >&2; exit 2; }
@@ -47,12 +49,12 @@ run_one() {
   echo "== $case No. $s at $mm mm ($log)" >&2
   local status=0
   if [ "$case" = slump ]; then
-    "$bin" scripts/cases/slump_flow.lua --threads 1 --set series="$s" --set spacing="$l0" --out "$dir" >"$log" 2>&1 || status=$?
+    "$bin" scripts/cases/slump_flow.lua --threads "$threads" --set series="$s" --set spacing="$l0" --out "$dir" >"$log" 2>&1 || status=$?
   else
     # Checkpointed every 2 s of flow: a run stopped with the session goes on from there next time.
     local ck=$dir/checkpoint.h5 restart=()
     if [ -f "$ck" ]; then restart=(--restart "$ck"); echo "   continued from $ck" >&2; fi
-    "$bin" scripts/cases/lbox_spmp.lua --threads 1 --set series="$s" --set spacing="$l0" --set t_end=60 \
+    "$bin" scripts/cases/lbox_spmp.lua --threads "$threads" --set series="$s" --set spacing="$l0" --set t_end=60 \
       --set checkpoint="$ck" --set checkpoint_every=2 "${restart[@]}" --out "$dir" >>"$log" 2>&1 || status=$?
   fi
   if [ $status -ne 0 ]; then

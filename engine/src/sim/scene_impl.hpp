@@ -339,8 +339,8 @@ struct Scene::Impl : State {
   int body_wall_guard(RigidBody& b);  // the surface guard for a body after its pose update
   void free_surface();
   void solve_pressure(double dt, StepReport& rep);
-  // The coarse cells of the two-level preconditioner (scene option coarse_cell, in l0; stages/
-  // assembly.cpp): for each row, its particle's cubic cell, numbered 0, 1, ... in the order the
+  // The coarse cells of the two-level preconditioner (scene options coarse_cell, in l0, and
+  // coarse_max; stages/assembly.cpp): for each row, its particle's cubic cell, numbered 0, 1, ... in the order the
   // rows first reach them; empty (one level) when coarse_cell is 0 or there are fewer than
   // coarse_rows rows.
   std::vector<int> coarse_cells(const std::vector<std::int32_t>& rows) const;

@@ -91,7 +91,11 @@ void Scene::Impl::end_rows(LinearSystem& sys) const {
 std::vector<int> Scene::Impl::coarse_cells(const std::vector<std::int32_t>& rows) const {
   std::vector<int> cell;
   if (def.coarse_cell <= 0 || static_cast<long>(rows.size()) < def.coarse_rows) return cell;
-  const double h = def.coarse_cell * def.spacing;
+  // About rows / H^3 cells of edge H l0 (a particle per l0^3): H grows with the system so that
+  // they stay about coarse_max (at 1M rows cells of 4 l0 gave 15,600 cells, whose sparse Cholesky
+  // took 4 s a solve, more than the iterations saved).
+  const double edge = std::max(def.coarse_cell, std::cbrt(static_cast<double>(rows.size()) / def.coarse_max));
+  const double h = edge * def.spacing;
   cell.resize(rows.size());
   std::unordered_map<std::int64_t, int> id;
   for (std::size_t r = 0; r < rows.size(); ++r) {
