@@ -2,8 +2,8 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <unordered_map>
 
@@ -104,8 +104,7 @@ std::vector<int> Scene::Impl::coarse_cells(const std::vector<std::int32_t>& rows
     std::int64_t key = 0;
     for (int k = 0; k < 3; ++k)
       key = (key << 21) | (static_cast<std::int64_t>(std::floor(x[k] / h)) & ((std::int64_t(1) << 21) - 1));
-    const auto [it, fresh] = id.emplace(key, static_cast<int>(id.size()));
-    cell[r] = it->second;
+    cell[r] = id.emplace(key, static_cast<int>(id.size())).first->second;  // a new cell takes the next number
   }
   return cell;
 }
