@@ -110,7 +110,7 @@ end
 -- A 2D plane channel, periodic in x: walls (3 layers) below y = 0 and above y = H, fluid on the
 -- lattice in between; nx particles along the period, ny across. opts: scc (the module), ny, nx,
 -- height, material (a scene:material table), body_force, slip (scene:walls slip), dt_max,
--- courant. Returns scene, info {l0, length, wall, fluid}.
+-- courant, scene (further scc.scene options). Returns scene, info {l0, length, wall, fluid}.
 -- The cavity is the box [0, L] x [0, H]; openings at both x ends keep the walls to x in [0, L]
 -- (the periodic cell), so walls exist only at the top and bottom.
 function M.channel(o)
@@ -118,9 +118,11 @@ function M.channel(o)
   local H, ny, nx = o.height, o.ny, o.nx or 16
   local l0 = H / ny
   local L = nx * l0
-  local scene = scc.scene{ dim = 2, spacing = l0, gravity = { 0, 0 }, body_force = o.body_force,
-                           periodic = { x = { 0, L } }, dt_max = o.dt_max or 2e-3,
-                           courant = o.courant or 0.2, threads = o.threads or 1 }
+  local opts = { dim = 2, spacing = l0, gravity = { 0, 0 }, body_force = o.body_force,
+                 periodic = { x = { 0, L } }, dt_max = o.dt_max or 2e-3,
+                 courant = o.courant or 0.2, threads = o.threads or 1 }
+  for k, v in pairs(o.scene or {}) do opts[k] = v end  -- further scene options
+  local scene = scc.scene(opts)
   local big = 10 * H + 10 * L
   local fw = g.formwork{
     cavity = { g.box{ min = { 0, 0 }, max = { L, H } } },
