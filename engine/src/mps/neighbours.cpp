@@ -13,9 +13,9 @@ namespace scc::mps {
 
 namespace {
 // Sorts v by merging its ascending runs pairwise (natural merge sort). A particle's candidates come
-// cell by cell, each cell's in index order, and particles are mostly numbered along the lattice
-// they were made on, so a list is a few long runs: this costs n log(runs), where std::sort's
-// insertion pass moved entries one slot at a time (a quarter of the build in perf).
+// cell by cell, each cell's in index order, so a list is a series of ascending runs: this costs
+// n log(runs), where std::sort's final insertion pass moved entries one slot at a time (a quarter
+// of the build in perf; the 10 mm L-box's build 1.24 times faster on 1 thread with this).
 void sort_runs(std::vector<std::uint64_t>& v, std::vector<std::uint64_t>& scratch, std::vector<std::size_t>& runs) {
   const std::size_t n = v.size();
   runs.clear();
@@ -138,8 +138,8 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
         if (!domain.periodic[0]) {
           // The cells of this row within reach are a run cx = xa .. xb (the gap grows away from
           // the particle's own cell), whose particles lie contiguous in sorted_: one loop over
-          // them instead of one per cell (the same pairs in the same order; the build was
-          // dominated by the 125 cells' loop overhead, not by the distance tests).
+          // them instead of one per cell (the same pairs in the same order, less loop overhead;
+          // no gain was measurable on its own, docs/benchmarks.md session 13).
           int xa = std::max(range[0][0], 0), xb = std::min(range[0][1], dims[0] - 1);
           while (xa <= xb && gzy + gap2(0, xa) >= r2) ++xa;
           while (xb >= xa && gzy + gap2(0, xb) >= r2) --xb;
