@@ -102,13 +102,11 @@ class TwoLevel final : public Preconditioner {
  public:
   void setup(const CsrView& A, const Blocks& blocks, const std::vector<int>& cell, Preconditioner& inner);
   void apply(const Blocks& blocks, const double* r, double* z, int k) override;
-  int cells() const { return m_; }
 
  private:
   Preconditioner* inner_ = nullptr;
   int m_ = 0;
   std::vector<int> cell_;                    // row -> cell
-  std::vector<int> cell_start_, cell_rows_;  // rows of cell a: cell_rows_[cell_start_[a] .. cell_start_[a + 1])
   std::vector<int> az_start_, az_cell_;      // A Z by rows
   std::vector<double> az_val_;
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> coarse_;

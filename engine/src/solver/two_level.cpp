@@ -42,18 +42,19 @@ void TwoLevel::setup(const CsrView& A, const Blocks& blocks, const std::vector<i
     if (cell[i] < 0) throw SolverError("two-level preconditioner: row " + std::to_string(i) + " has no coarse cell", 0, NAN);
     m_ = std::max(m_, cell[i] + 1);
   }
-  // Rows of each cell, in row order (counting sort).
-  cell_start_.assign(m_ + 1, 0);
-  for (long i = 0; i < n; ++i) ++cell_start_[cell[i] + 1];
+  // Rows of each cell, in row order (counting sort; only E's assembly below reads them):
+  // cell_rows[cell_start[a] .. cell_start[a + 1]).
+  std::vector<int> cell_start(m_ + 1, 0);
+  for (long i = 0; i < n; ++i) ++cell_start[cell[i] + 1];
   for (int a = 0; a < m_; ++a) {
-    if (cell_start_[a + 1] == 0)
+    if (cell_start[a + 1] == 0)
       throw SolverError("two-level preconditioner: coarse cell " + std::to_string(a) + " holds no row", 0, NAN);
-    cell_start_[a + 1] += cell_start_[a];
+    cell_start[a + 1] += cell_start[a];
   }
-  cell_rows_.assign(n, 0);
+  std::vector<int> cell_rows(n, 0);
   {
-    std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (long i = 0; i < n; ++i) cell_rows_[fill[cell[i]]++] = static_cast<int>(i);
+    std::vector<int> fill(cell_start.begin(), cell_start.end() - 1);
+    for (long i = 0; i < n; ++i) cell_rows[fill[cell[i]]++] = static_cast<int>(i);
   }
   // A Z by rows: (A Z)_ib = sum of a_ij over the columns j in cell b, the cells of a row in the
   // order its columns first reach them. One pass into a buffer per row block (a marker per cell
@@ -104,8 +105,8 @@ void TwoLevel::setup(const CsrView& A, const Blocks& blocks, const std::vector<i
     std::vector<char> seen(m_, 0);
     for (int a = 0; a < m_; ++a) {
       touched.clear();
-      for (int q = cell_start_[a]; q < cell_start_[a + 1]; ++q) {
-        const int i = cell_rows_[q];
+      for (int q = cell_start[a]; q < cell_start[a + 1]; ++q) {
+        const int i = cell_rows[q];
         for (int e = az_start_[i]; e < az_start_[i + 1]; ++e) {
           const int b2 = az_cell_[e];
           if (!seen[b2]) {
