@@ -67,6 +67,12 @@ end)
 -- filled from the velocity on reading).
 scc.test("the same with viscosity_rate = extrapolated and Picard passes", function()
   stopped_and_restarted("--scene viscosity_rate=extrapolated --scene viscosity_passes=3 --scene viscosity_pass_change=0.05")
+end)
+
+-- Renumbered particles (reorder_every): the checkpoint holds the order of its step, which the
+-- scene built by the script does not have; the restart matches the particles by id.
+scc.test("the same with the particles renumbered every 7 steps", function()
+  stopped_and_restarted("--scene reorder_every=7")
   for _, p in ipairs{ case, tmp, tmp .. ".out", tmp .. ".err" } do os.remove(p) end
 end)
 

@@ -12,7 +12,8 @@
 namespace scc::mps {
 
 namespace {
-// Sorts v by merging its ascending runs pairwise (natural merge sort). A particle's candidates come
+// Sorts v by merging its ascending runs pairwise (natural merge sort), or by insertion when it is
+// nearly sorted. A particle's candidates come
 // cell by cell, each cell's in index order, so a list is a series of ascending runs: this costs
 // n log(runs), where std::sort's final insertion pass moved entries one slot at a time (a quarter
 // of the build in perf; the 10 mm L-box's build 1.24 times faster on 1 thread with this).
@@ -23,6 +24,19 @@ void sort_runs(std::vector<std::uint64_t>& v, std::vector<std::uint64_t>& scratc
   for (std::size_t k = 1; k < n; ++k)
     if (v[k] < v[k - 1]) runs.push_back(k);
   runs.push_back(n);
+  // Particles renumbered in cell order (NeighbourList::cell_order) give lists with a few entries
+  // out of place, each by a few slots: an insertion pass costs those slots, a merge n log(runs).
+  const std::size_t descents = runs.size() - 2;
+  if (descents == 0) return;
+  if (8 * descents <= n) {
+    for (std::size_t k = 1; k < n; ++k) {
+      const std::uint64_t x = v[k];
+      std::size_t m = k;
+      for (; m > 0 && v[m - 1] > x; --m) v[m] = v[m - 1];
+      v[m] = x;
+    }
+    return;
+  }
   scratch.resize(n);
   while (runs.size() > 2) {
     std::size_t out = 0;
@@ -39,6 +53,75 @@ void sort_runs(std::vector<std::uint64_t>& v, std::vector<std::uint64_t>& scratc
 }
 }  // namespace
 
+// The cell grid of a build: cells of half the radius (a 5 x 5 x 5 stencil tests about 40% fewer
+// candidates than cells of the radius and 3 x 3 x 3). Along a periodic axis it spans the period;
+// elsewhere the bounding box of the particles, its lower corner moved down to a multiple of the
+// cell size, so that a cell's bounds do not move from one build to the next as the box changes:
+// particles renumbered in cell order (cell_order) keep finding their candidates in ascending runs
+// until they cross into other cells.
+NeighbourList::Grid::Grid(std::span<const Vec3> pos, std::span<const std::uint8_t> query,
+                          std::span<const std::uint8_t> target, double radius, const Domain& domain) {
+  const std::size_t n = pos.size();
+  Vec3 a = Vec3::Constant(std::numeric_limits<double>::max());
+  Vec3 b = Vec3::Constant(-std::numeric_limits<double>::max());
+  bool any = false;
+  for (std::size_t i = 0; i < n; ++i)
+    if (target[i] || (!query.empty() && query[i])) {
+      a = a.cwiseMin(pos[i]);
+      b = b.cwiseMax(pos[i]);
+      any = true;
+    }
+  if (!any) a = b = Vec3::Zero();
+  const double cell_size = radius / reach;
+  for (int k = 0; k < 3; ++k) {
+    if (domain.periodic[k]) {
+      lo[k] = domain.lo[k];
+      const double len = domain.hi[k] - domain.lo[k];
+      dims[k] = std::max(1, static_cast<int>(std::floor(len / cell_size)));
+      cell[k] = len / dims[k];
+    } else {
+      const double c = std::floor(a[k] / cell_size);
+      // A box farther out than 2^50 cells (a particle thrown far away) keeps its own corner.
+      lo[k] = std::abs(c) < 0x1p50 ? c * cell_size : a[k];
+      const double span = (b[k] - lo[k]) / cell_size;
+      dims[k] = span < 1e9 ? std::max(1, static_cast<int>(std::floor(span)) + 1) : 1'000'000'000;
+      cell[k] = cell_size;
+    }
+  }
+}
+
+long NeighbourList::Grid::cells() const {
+  const double total = double(dims[0]) * double(dims[1]) * double(dims[2]);
+  if (total > 4e8)
+    throw NumericalError("neighbour search: particles spread over " + std::to_string(static_cast<long long>(total)) +
+                         " cells; a particle has probably left the formwork");
+  return long(dims[0]) * dims[1] * dims[2];
+}
+
+std::vector<std::int32_t> NeighbourList::cell_order(std::span<const Vec3> pos, std::span<const std::uint8_t> group,
+                                                    double radius, const Domain& domain) {
+  const std::size_t n = pos.size();
+  std::vector<std::uint8_t> placed(n);
+  int groups = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    placed[i] = group[i] != kUnplaced;
+    if (placed[i]) groups = std::max(groups, group[i] + 1);
+  }
+  const Grid grid(pos, {}, placed, radius, domain);
+  const long ncell = grid.cells();
+  // key = group * cells + cell; the unplaced after every group's cells
+  const long last = long(groups) * ncell;
+  std::vector<long> key(n);
+  std::vector<std::int32_t> start(last + 2, 0), order(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    key[i] = placed[i] ? long(group[i]) * ncell + grid.id(pos[i]) : last;
+    ++start[key[i] + 1];
+  }
+  for (long c = 0; c <= last; ++c) start[c + 1] += start[c];
+  for (std::size_t i = 0; i < n; ++i) order[start[key[i]]++] = static_cast<std::int32_t>(i);
+  return order;
+}
+
 void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_t> query,
                           std::span<const std::uint8_t> target, double radius, const Domain& domain,
                           std::span<const std::uint8_t> second, double near_radius) {
@@ -50,46 +133,16 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
   pairs_ = 0;
   if (n == 0) return;
 
-  // Grid bounds: the period along periodic axes, the bounding box of targets elsewhere.
-  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max());
-  Vec3 hi = Vec3::Constant(-std::numeric_limits<double>::max());
-  for (std::size_t i = 0; i < n; ++i)
-    if (target[i] || query[i]) {
-      lo = lo.cwiseMin(pos[i]);
-      hi = hi.cwiseMax(pos[i]);
-    }
-  // Cells of half the radius and a 5 x 5 x 5 stencil test about 40% fewer candidates than cells
-  // of the radius and 3 x 3 x 3.
-  constexpr int reach = 2;
-  const double cell_size = radius / reach;
-  int dims[3];
-  double cell[3];
-  for (int k = 0; k < 3; ++k) {
-    if (domain.periodic[k]) {
-      lo[k] = domain.lo[k];
-      hi[k] = domain.hi[k];
-      const double len = hi[k] - lo[k];
-      dims[k] = std::max(1, static_cast<int>(std::floor(len / cell_size)));
-      cell[k] = len / dims[k];
-    } else {
-      dims[k] = std::max(1, static_cast<int>(std::floor((hi[k] - lo[k]) / cell_size)) + 1);
-      cell[k] = cell_size;
-    }
-  }
-  const long ncell = long(dims[0]) * dims[1] * dims[2];
-  if (ncell > 400'000'000L)
-    throw NumericalError("neighbour search: particles spread over " + std::to_string(ncell) +
-                         " cells; a particle has probably left the formwork");
-  auto cell_coord = [&](const Vec3& p, int k) {
-    int c = static_cast<int>(std::floor((p[k] - lo[k]) / cell[k]));
-    return std::clamp(c, 0, dims[k] - 1);
-  };
+  const Grid grid(pos, query, target, radius, domain);
+  const int* dims = grid.dims;
+  const double* cell = grid.cell;
+  const Vec3& lo = grid.lo;
+  const long ncell = grid.cells();
   cell_of_.assign(n, -1);
   cell_start_.assign(ncell + 1, 0);
   for (std::size_t i = 0; i < n; ++i)
     if (target[i]) {
-      const long c = (long(cell_coord(pos[i], 2)) * dims[1] + cell_coord(pos[i], 1)) * dims[0] +
-                     cell_coord(pos[i], 0);
+      const long c = grid.id(pos[i]);
       cell_of_[i] = static_cast<std::int32_t>(c);
       ++cell_start_[c + 1];
     }
@@ -101,6 +154,7 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
       if (cell_of_[i] >= 0) sorted_[fill[cell_of_[i]]++] = static_cast<std::int32_t>(i);
   }
 
+  constexpr int reach = Grid::reach;
   const double r2 = radius * radius;
   // Visit the 125 (or fewer) cells around particle i; f(j, |r_ij|^2) for each target j within radius.
   auto visit = [&](std::size_t i, auto&& f) {

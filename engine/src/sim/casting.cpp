@@ -492,7 +492,12 @@ void Scene::Impl::drain_outlets(StepReport& rep) {
 }
 
 void Scene::Impl::erase_particles(const std::vector<std::uint8_t>& mask) {
-  const auto map = p.erase(mask);
+  renumber_members(p.erase(mask));
+}
+
+// What holds particle indices across steps -- the walls' and the bodies' member lists -- follows
+// a renumbering map (old index -> new, -1: taken out); the neighbour lists are rebuilt.
+void Scene::Impl::renumber_members(const std::vector<std::int32_t>& map) {
   for (auto& w : walls) {
     std::size_t keep = 0;
     for (std::size_t m = 0; m < w.members.size(); ++m)

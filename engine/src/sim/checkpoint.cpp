@@ -346,18 +346,21 @@ void Scene::Impl::read_checkpoint(const std::string& path) {
   // Particles added while the scene ran (ids from the scene's set-up on) need only a material.
   q.next_id = io::h5::read_int_attribute(m, "next_id", path);
   {
-    std::size_t j = 0;
+    // By id, in any order (reorder_every renumbers the particles; a particle keeps its id).
+    std::vector<std::int64_t> where(static_cast<std::size_t>(std::max<std::int64_t>(p.next_id, 0)), -1);
+    for (std::size_t j = 0; j < p.size(); ++j)
+      if (p.id[j] >= 0 && p.id[j] < p.next_id) where[static_cast<std::size_t>(p.id[j])] = static_cast<std::int64_t>(j);
     for (std::size_t i = 0; i < n; ++i) {
       if (q.id[i] >= p.next_id) {
         if (q.kind[i] != ParticleKind::fluid || q.material[i] < 0 || q.material[i] >= static_cast<int>(materials.size()))
           mismatch("particle id " + std::to_string(q.id[i]) + " added during the run has no material of this scene");
         continue;
       }
-      while (j < p.size() && p.id[j] != q.id[i]) ++j;
-      if (j == p.size()) mismatch("particle id " + std::to_string(q.id[i]) + " is not in the scene");
+      const std::int64_t j = q.id[i] >= 0 ? where[static_cast<std::size_t>(q.id[i])] : -1;
+      if (j < 0) mismatch("particle id " + std::to_string(q.id[i]) + " is not in the scene, or twice in the checkpoint");
+      where[static_cast<std::size_t>(q.id[i])] = -1;
       if (p.kind[j] != q.kind[i] || p.material[j] != q.material[i] || p.wall[j] != q.wall[i] || p.body[j] != q.body[i])
         mismatch("particle id " + std::to_string(q.id[i]) + " differs in kind, material, wall or body");
-      ++j;
     }
   }
   // Walls and bodies.

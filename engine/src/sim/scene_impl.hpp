@@ -231,6 +231,10 @@ struct Scene::Impl : State {
   void drain_outlets(StepReport& rep);  // after an accepted step
   // Takes out the particles with mask[i] != 0 (walls and bodies keep their members).
   void erase_particles(const std::vector<std::uint8_t>& mask);
+  void renumber_members(const std::vector<std::int32_t>& map);  // walls' and bodies' members
+  // Between steps, every reorder_every steps: particles renumbered in the neighbour grid's cell
+  // order (stages/neighbours.cpp).
+  void reorder_particles();
   void compute_bounds();  // has_bounds and bounds from the boundary particles
   // True while a script continued from a checkpoint has not yet reached the run the checkpoint
   // was written in (or after): a change it makes to the scene is in the restored state already.
@@ -305,6 +309,7 @@ struct Scene::Impl : State {
   void update_walls(double t_new, double dt);
   // Rebuilds the lists if needed (step_motion: the expected motion within the step, m); true if it did.
   bool update_neighbours(double step_motion);
+  double list_radius() const;  // m: re_max + skin, the lists' radius
   void build_lists(const std::vector<Vec3>& at);  // the lists of the active particles at `at`
   // One-pass CSR assembly (stages/assembly.cpp): room per row from the caps, then the runs of
   // rows moved together.

@@ -55,6 +55,7 @@ void Scene::Impl::restore_state(const StepUndo& u) {
 StepReport Scene::step() {
   initialize();
   Impl& s = *impl_;
+  if (s.def.reorder_every > 0 && s.fluid_count > 0 && s.clock.steps % s.def.reorder_every == 0) s.reorder_particles();
   s.save_state(s.undo);
   double dt = s.choose_dt();
   int rejected = 0;

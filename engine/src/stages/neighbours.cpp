@@ -42,6 +42,10 @@ bool Scene::Impl::update_neighbours(double step_motion) {
   return true;
 }
 
+double Scene::Impl::list_radius() const {
+  return (std::max(def.re_laplacian, def.re_density) + def.neighbour_skin) * def.spacing;
+}
+
 // Fluid particles get neighbour lists; wall particles only when fluid is within reach of them
 // (walls far from the concrete take no part in the step). Hidden wall particles are left out.
 void Scene::Impl::build_lists(const std::vector<Vec3>& at) {
@@ -53,13 +57,42 @@ void Scene::Impl::build_lists(const std::vector<Vec3>& at) {
     walls_near[i] = p.active[i] && p.kind[i] == ParticleKind::wall;
   }
   const double skin = def.neighbour_skin * def.spacing;
-  const double radius = std::max(def.re_laplacian, def.re_density) * def.spacing + skin;
+  const double radius = list_radius();
   // The near sub-lists serve the operators of radius re_density and the wall tests (1.5 l0): the
   // gradient, the strain rate, the number density and the guards scan a third of the pairs.
   const double near = std::max(def.re_density, 1.5) * def.spacing + skin;
   nbr.build(at, query, target, radius, domain, walls_near, near);
   lists_valid = true;
   lists_hidden = false;
+}
+
+// Between steps (outside the step's transaction, so a rejected step never sees two orders): the
+// particles are renumbered in the cell order of the neighbour grid: the active boundary particles
+// cell by cell (z-major), then the fluid cell by cell, then the hidden ones in their order
+// (mps::NeighbourList::cell_order). Neighbours then sit near each other in memory, a particle's
+// candidates come in a few ascending runs, which the build's sort has little to do with until the
+// particles cross into other cells, and a list still reads its walls before its fluid (as the
+// scenes build them: walls first), so branches on the kind stay predictable (with the kinds mixed
+// the assembly loops ran 15-25 % slower, perf on the 10 mm L-box). Every per-particle field moves with its particle (the registry's permute); the walls'
+// and the bodies' members follow; a particle keeps its id. The order depends on positions and
+// indices alone (not on the threads), and a checkpoint holds it, so a restart gives the bits of
+// the uninterrupted run.
+void Scene::Impl::reorder_particles() {
+  const std::size_t n = p.size();
+  std::vector<std::uint8_t> group(n);
+  for (std::size_t i = 0; i < n; ++i)
+    group[i] = !p.active[i] ? mps::NeighbourList::kUnplaced : p.kind[i] == ParticleKind::fluid ? 1 : 0;
+  const auto order = mps::NeighbourList::cell_order(p.position, group, list_radius(), domain);
+  std::vector<std::int32_t> map(n);
+  bool same = true;
+  for (std::size_t k = 0; k < n; ++k) {
+    map[order[k]] = static_cast<std::int32_t>(k);
+    same = same && order[k] == static_cast<std::int32_t>(k);
+  }
+  if (same) return;
+  p.permute(order);
+  renumber_members(map);
+  // The step's build (the lists are invalid now), in the new order.
 }
 
 }  // namespace scc

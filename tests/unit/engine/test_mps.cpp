@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -125,6 +126,57 @@ TEST_CASE("neighbour search equals brute force, with and without periodic axis")
       for (auto j : nl.of(i)) REQUIRE(!drop[j]);
       for (auto j : nl.near(i)) REQUIRE(!drop[j]);
     }
+  }
+}
+
+TEST_CASE("cell_order: groups, then cells z-major; lists built after the renumbering are the brute-force ones") {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const std::size_t n = 900;
+  std::vector<Vec3> pos(n);
+  for (auto& p : pos) p = Vec3(0.3 + U(rng), -0.2 + U(rng) * 0.5, U(rng) * 0.3);
+  std::vector<std::uint8_t> group(n);
+  for (std::size_t i = 0; i < n; ++i) group[i] = i % 7 == 0 ? NeighbourList::kUnplaced : (i % 3 == 0 ? 0 : 1);
+  const double r = 0.09;
+  const auto order = NeighbourList::cell_order(pos, group, r, Domain{});
+  REQUIRE(order.size() == n);
+  std::vector<std::int32_t> seen(n, 0);
+  for (auto i : order) seen.at(i) += 1;
+  CHECK(std::all_of(seen.begin(), seen.end(), [](int c) { return c == 1; }));  // a permutation
+  // The key the grid gives: cells of r / 2 from the lower corner moved down to a multiple of r / 2.
+  const double cs = r / 2;
+  Vec3 lo = Vec3::Constant(1e300);
+  for (std::size_t i = 0; i < n; ++i)
+    if (group[i] != NeighbourList::kUnplaced) lo = lo.cwiseMin(pos[i]);
+  for (int k = 0; k < 3; ++k) lo[k] = std::floor(lo[k] / cs) * cs;
+  auto key = [&](std::int32_t i) {
+    std::array<long, 5> c{group[i], 0, 0, 0, i};
+    for (int k = 0; k < 3; ++k) c[3 - k] = static_cast<long>(std::floor((pos[i][k] - lo[k]) / cs));
+    if (group[i] == NeighbourList::kUnplaced) c = {1000, 0, 0, 0, i};  // last, in index order
+    return c;
+  };
+  for (std::size_t k = 1; k < n; ++k) REQUIRE(key(order[k - 1]) < key(order[k]));
+  // Renumbered, the search still finds exactly the pairs within r (the nearly sorted candidates
+  // take the insertion path of the sort), before and after the particles move a little.
+  std::vector<Vec3> moved(n);
+  for (std::size_t k = 0; k < n; ++k) moved[k] = pos[order[k]];
+  for (int pass = 0; pass < 2; ++pass) {
+    CAPTURE(pass);
+    if (pass == 1)
+      for (auto& p : moved) p += 0.02 * Vec3(U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5);
+    std::vector<std::uint8_t> query(n, 1), target(n, 1);
+    NeighbourList nl;
+    nl.build(moved, query, target, r, Domain{}, {}, 0.05);
+    std::size_t total = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      std::vector<std::int32_t> brute;
+      for (std::size_t j = 0; j < n; ++j)
+        if (j != i && (moved[i] - moved[j]).norm() < r) brute.push_back(std::int32_t(j));
+      auto got = nl.of(i);
+      REQUIRE(std::vector<std::int32_t>(got.begin(), got.end()) == brute);
+      total += brute.size();
+    }
+    CHECK(total > 5000);
   }
 }
 

@@ -7,6 +7,8 @@
 // never queries, which saves their rows. Distances are not stored (the kernels recompute them from
 // positions that move within a step; the list radius carries a skin for that). Rejected: storing
 // r_ij (28 bytes per pair instead of 4: 700 MB at 200k particles and 125 neighbours).
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -40,8 +42,32 @@ class NeighbourList {
   // Changes whenever the lists do (build, drop_targets): what is derived from them can be kept
   // until it changes.
   std::uint64_t generation() const { return generation_; }
+  // A renumbering (order[k] = the particle to put at k): the particles by group, each group's in
+  // the cell order of a build of this radius (cells z-major, then y, then x; a cell's particles in
+  // index order), then those of group kUnplaced in index order. Renumbered so, neighbours sit near
+  // each other in memory and a particle's candidates of one group come in ascending runs; the
+  // groups keep the kinds apart (walls before fluid), so that a neighbour list reads its walls,
+  // then its fluid, and a branch on the kind is predictable.
+  static constexpr std::uint8_t kUnplaced = 255;
+  static std::vector<std::int32_t> cell_order(std::span<const Vec3> pos, std::span<const std::uint8_t> group,
+                                              double radius, const Domain& domain);
 
  private:
+  struct Grid {
+    static constexpr int reach = 2;  // cells of radius / reach, a (2 reach + 1)^3 stencil
+    Vec3 lo;
+    int dims[3];
+    double cell[3];
+    Grid(std::span<const Vec3> pos, std::span<const std::uint8_t> query, std::span<const std::uint8_t> target,
+         double radius, const Domain& domain);
+    long cells() const;  // throws when the particles spread over too many cells
+    int coord(const Vec3& p, int k) const {
+      const int c = static_cast<int>(std::floor((p[k] - lo[k]) / cell[k]));
+      return std::clamp(c, 0, dims[k] - 1);
+    }
+    long id(const Vec3& p) const { return (long(coord(p, 2)) * dims[1] + coord(p, 1)) * dims[0] + coord(p, 0); }
+  };
+
   // cell list scratch
   std::vector<std::int32_t> cell_of_, cell_start_, sorted_;
   // The lists: particle i's list is count_[i] entries from start_[i] in the buffer of the thread
