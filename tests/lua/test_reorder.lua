@@ -1,4 +1,4 @@
--- reorder_every (stages/neighbours.cpp, Scene::Impl::reorder_particles): the particles are
+-- reorder_threshold (stages/neighbours.cpp, Scene::Impl::reorder_particles): the particles are
 -- renumbered in the neighbour grid's cell order between steps. Every field moves with its
 -- particle, the walls' and bodies' members follow, a particle keeps its id; only the order of
 -- the sums changes, so a run with it matches the run without it to round-off amplified by the
@@ -36,17 +36,17 @@ scc.test("a 2D L-box with a lifting gate, rebars and wall slip runs the same ren
   local l0 = 0.025
   local function run(every)
     local scene = lbox.build(m, { dim = 2, spacing = l0, wall_slip = wall_slip, restraint = restraint,
-      scene = { dt_max = 2e-3, threads = 1, reorder_every = every, solver_tolerance = 1e-10 } })
+      scene = { dt_max = 2e-3, threads = 1, reorder_threshold = every, solver_tolerance = 1e-10 } })
     local r = scene:run{ t_end = 0.4, progress = false }
     E.equal(r.rejected, 0)
     return scene, r
   end
   local s0, r0 = run(0)
-  local s1, r1 = run(5)
+  local s1, r1 = run(0.02)
   local a, shuffled_a, n_a = by_id(s0)
   local b, shuffled_b, n_b = by_id(s1)
-  E.that(not shuffled_a, "without reorder_every the ids stay in order")
-  E.that(shuffled_b, "with reorder_every = 5 the particles were renumbered")
+  E.that(not shuffled_a, "without reorder_threshold the ids stay in order")
+  E.that(shuffled_b, "with reorder_threshold = 0.02 the particles were renumbered")
   E.equal(n_a, n_b)
   E.equal(r0.steps, r1.steps)
   local worst, count = largest_difference(a, b)
@@ -61,7 +61,7 @@ end)
 scc.test("a settling aggregate keeps its shape and path renumbered", function()
   local l0 = 0.01
   local function run(every)
-    local scene = scc.scene{ dim = 2, spacing = l0, threads = 1, reorder_every = every, solver_tolerance = 1e-10 }
+    local scene = scc.scene{ dim = 2, spacing = l0, threads = 1, reorder_threshold = every, solver_tolerance = 1e-10 }
     local tank = g.open_box{ min = { 0, 0 }, max = { 0.2, 0.2 } }
     scene:walls(tank, { name = "tank" })
     scene:material{ name = "mortar", density = 2000, model = "newtonian", viscosity = 5 }
@@ -78,9 +78,9 @@ scc.test("a settling aggregate keeps its shape and path renumbered", function()
     scene:run{ t_end = 0.1, progress = false }
     return scene
   end
-  local s0, s1 = run(0), run(3)
+  local s0, s1 = run(0), run(0.01)
   local c0, c1 = s0:body(1).centre, s1:body(1).centre
-  print(("body centre y: %.9f m (fixed order), %.9f m (renumbered every 3 steps)"):format(c0[2], c1[2]))
+  print(("body centre y: %.9f m (fixed order), %.9f m (renumbered)"):format(c0[2], c1[2]))
   E.that(c0[2] < 0.135 - 1e-4, "the aggregate sinks: y = " .. c0[2])
   E.that(math.abs(c0[1] - c1[1]) + math.abs(c0[2] - c1[2]) < 1e-9, "body centres differ")
   local _, shuffled = by_id(s1)

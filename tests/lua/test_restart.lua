@@ -69,10 +69,10 @@ scc.test("the same with viscosity_rate = extrapolated and Picard passes", functi
   stopped_and_restarted("--scene viscosity_rate=extrapolated --scene viscosity_passes=3 --scene viscosity_pass_change=0.05")
 end)
 
--- Renumbered particles (reorder_every): the checkpoint holds the order of its step, which the
+-- Renumbered particles (reorder_threshold): the checkpoint holds the order of its step, which the
 -- scene built by the script does not have; the restart matches the particles by id.
-scc.test("the same with the particles renumbered every 7 steps", function()
-  stopped_and_restarted("--scene reorder_every=7")
+scc.test("the same with the particles renumbered (reorder_threshold = 0.02)", function()
+  stopped_and_restarted("--scene reorder_threshold=0.02")
   for _, p in ipairs{ case, tmp, tmp .. ".out", tmp .. ".err" } do os.remove(p) end
 end)
 

@@ -98,8 +98,9 @@ long NeighbourList::Grid::cells() const {
   return long(dims[0]) * dims[1] * dims[2];
 }
 
-std::vector<std::int32_t> NeighbourList::cell_order(std::span<const Vec3> pos, std::span<const std::uint8_t> group,
-                                                    double radius, const Domain& domain) {
+// The renumbering key of each particle: group * cells + cell, the unplaced after every group's cells.
+std::vector<long> NeighbourList::order_keys(std::span<const Vec3> pos, std::span<const std::uint8_t> group, double radius,
+                                            const Domain& domain, long& last) {
   const std::size_t n = pos.size();
   std::vector<std::uint8_t> placed(n);
   int groups = 0;
@@ -109,17 +110,33 @@ std::vector<std::int32_t> NeighbourList::cell_order(std::span<const Vec3> pos, s
   }
   const Grid grid(pos, {}, placed, radius, domain);
   const long ncell = grid.cells();
-  // key = group * cells + cell; the unplaced after every group's cells
-  const long last = long(groups) * ncell;
+  last = long(groups) * ncell;
   std::vector<long> key(n);
+  for (std::size_t i = 0; i < n; ++i) key[i] = placed[i] ? long(group[i]) * ncell + grid.id(pos[i]) : last;
+  return key;
+}
+
+std::vector<std::int32_t> NeighbourList::cell_order(std::span<const Vec3> pos, std::span<const std::uint8_t> group,
+                                                    double radius, const Domain& domain) {
+  const std::size_t n = pos.size();
+  long last = 0;
+  const std::vector<long> key = order_keys(pos, group, radius, domain, last);
   std::vector<std::int32_t> start(last + 2, 0), order(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    key[i] = placed[i] ? long(group[i]) * ncell + grid.id(pos[i]) : last;
-    ++start[key[i] + 1];
-  }
+  for (std::size_t i = 0; i < n; ++i) ++start[key[i] + 1];
   for (long c = 0; c <= last; ++c) start[c + 1] += start[c];
   for (std::size_t i = 0; i < n; ++i) order[start[key[i]]++] = static_cast<std::int32_t>(i);
   return order;
+}
+
+double NeighbourList::disorder(std::span<const Vec3> pos, std::span<const std::uint8_t> group, double radius,
+                               const Domain& domain) {
+  const std::size_t n = pos.size();
+  if (n < 2) return 0.0;
+  long last = 0;
+  const std::vector<long> key = order_keys(pos, group, radius, domain, last);
+  std::size_t descents = 0;
+  for (std::size_t i = 1; i < n; ++i) descents += key[i] < key[i - 1];
+  return double(descents) / double(n - 1);
 }
 
 void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_t> query,

@@ -232,9 +232,12 @@ struct Scene::Impl : State {
   // Takes out the particles with mask[i] != 0 (walls and bodies keep their members).
   void erase_particles(const std::vector<std::uint8_t>& mask);
   void renumber_members(const std::vector<std::int32_t>& map);  // walls' and bodies' members
-  // Between steps, every reorder_every steps: particles renumbered in the neighbour grid's cell
-  // order (stages/neighbours.cpp).
+  // Between steps (reorder_threshold): particles renumbered in the neighbour grid's cell order,
+  // and how far they are from it (stages/neighbours.cpp).
   void reorder_particles();
+  double disorder() const;
+  std::vector<std::uint8_t> order_groups() const;
+  bool lists_stale(double step_motion) const;  // update_neighbours(step_motion) would rebuild
   void compute_bounds();  // has_bounds and bounds from the boundary particles
   // True while a script continued from a checkpoint has not yet reached the run the checkpoint
   // was written in (or after): a change it makes to the scene is in the restored state already.

@@ -55,9 +55,13 @@ void Scene::Impl::restore_state(const StepUndo& u) {
 StepReport Scene::step() {
   initialize();
   Impl& s = *impl_;
-  if (s.def.reorder_every > 0 && s.fluid_count > 0 && s.clock.steps % s.def.reorder_every == 0) s.reorder_particles();
+  double dt = s.choose_dt();  // reads the state, writes max_speed_start only
+  // Renumbering (stages/neighbours.cpp) only where the lists are to be rebuilt anyway: a pure
+  // function of the state, so a restarted run renumbers where the uninterrupted one did.
+  if (s.def.reorder_threshold > 0 && s.fluid_count > 0 && s.lists_stale(dt * s.max_speed_start) &&
+      s.disorder() > s.def.reorder_threshold)
+    s.reorder_particles();
   s.save_state(s.undo);
-  double dt = s.choose_dt();
   int rejected = 0;
   while (true) {
     try {

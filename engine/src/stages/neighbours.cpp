@@ -19,23 +19,26 @@
 
 namespace scc {
 
-bool Scene::Impl::update_neighbours(double step_motion) {
+bool Scene::Impl::lists_stale(double step_motion) const {
   const long n = static_cast<long>(p.size());
-  const double skin = def.neighbour_skin * def.spacing;
-  if (lists_valid && static_cast<long>(p.x_list.size()) == n) {
-    double worst = 0;
+  if (!lists_valid || static_cast<long>(p.x_list.size()) != n) return true;
+  double worst = 0;
 #pragma omp parallel for schedule(static) reduction(max : worst)
-    for (long i = 0; i < n; ++i)
-      if (p.active[i]) worst = std::max(worst, domain.delta(p.x_list[i], p.position[i]).squaredNorm());
-    if (2.0 * (std::sqrt(worst) + step_motion) <= skin) {
-      if (lists_hidden) {
-        std::vector<std::uint8_t> hidden(n);
-        for (long i = 0; i < n; ++i) hidden[i] = !p.active[i];
-        nbr.drop_targets(hidden);
-        lists_hidden = false;
-      }
-      return false;
+  for (long i = 0; i < n; ++i)
+    if (p.active[i]) worst = std::max(worst, domain.delta(p.x_list[i], p.position[i]).squaredNorm());
+  return 2.0 * (std::sqrt(worst) + step_motion) > def.neighbour_skin * def.spacing;
+}
+
+bool Scene::Impl::update_neighbours(double step_motion) {
+  if (!lists_stale(step_motion)) {
+    if (lists_hidden) {
+      const std::size_t n = p.size();
+      std::vector<std::uint8_t> hidden(n);
+      for (std::size_t i = 0; i < n; ++i) hidden[i] = !p.active[i];
+      nbr.drop_targets(hidden);
+      lists_hidden = false;
     }
+    return false;
   }
   build_lists(p.position);
   p.x_list = p.position;
@@ -66,23 +69,32 @@ void Scene::Impl::build_lists(const std::vector<Vec3>& at) {
   lists_hidden = false;
 }
 
-// Between steps (outside the step's transaction, so a rejected step never sees two orders): the
-// particles are renumbered in the cell order of the neighbour grid: the active boundary particles
-// cell by cell (z-major), then the fluid cell by cell, then the hidden ones in their order
-// (mps::NeighbourList::cell_order). Neighbours then sit near each other in memory, a particle's
-// candidates come in a few ascending runs, which the build's sort has little to do with until the
-// particles cross into other cells, and a list still reads its walls before its fluid (as the
-// scenes build them: walls first), so branches on the kind stay predictable (with the kinds mixed
-// the assembly loops ran 15-25 % slower, perf on the 10 mm L-box). Every per-particle field moves with its particle (the registry's permute); the walls'
-// and the bodies' members follow; a particle keeps its id. The order depends on positions and
-// indices alone (not on the threads), and a checkpoint holds it, so a restart gives the bits of
-// the uninterrupted run.
-void Scene::Impl::reorder_particles() {
+// Between steps (outside the step's transaction, so a rejected step never sees two orders), at a
+// step whose lists are to be rebuilt anyway, once more than reorder_threshold of the particles
+// are out of order (Scene::step): the particles are renumbered in the cell order of the neighbour
+// grid (mps::NeighbourList::cell_order): the active boundary particles cell by cell (z-major),
+// then the fluid cell by cell, then the hidden ones in their order. Neighbours then sit near each
+// other in memory, a particle's candidates come in a few ascending runs, which the build's sort
+// has little to do with until the particles cross into other cells, and a list still reads its
+// walls before its fluid, as the scenes build them (walls first). Every per-particle field moves
+// with its particle (the registry's permute); the walls' and the bodies' members follow; a
+// particle keeps its id. The order depends on positions and indices alone (not on the threads),
+// and a checkpoint holds it, so a restart gives the bits of the uninterrupted run.
+std::vector<std::uint8_t> Scene::Impl::order_groups() const {
   const std::size_t n = p.size();
   std::vector<std::uint8_t> group(n);
   for (std::size_t i = 0; i < n; ++i)
     group[i] = !p.active[i] ? mps::NeighbourList::kUnplaced : p.kind[i] == ParticleKind::fluid ? 1 : 0;
-  const auto order = mps::NeighbourList::cell_order(p.position, group, list_radius(), domain);
+  return group;
+}
+
+double Scene::Impl::disorder() const {
+  return mps::NeighbourList::disorder(p.position, order_groups(), list_radius(), domain);
+}
+
+void Scene::Impl::reorder_particles() {
+  const std::size_t n = p.size();
+  const auto order = mps::NeighbourList::cell_order(p.position, order_groups(), list_radius(), domain);
   std::vector<std::int32_t> map(n);
   bool same = true;
   for (std::size_t k = 0; k < n; ++k) {

@@ -159,7 +159,14 @@ TEST_CASE("cell_order: groups, then cells z-major; lists built after the renumbe
   // Renumbered, the search still finds exactly the pairs within r (the nearly sorted candidates
   // take the insertion path of the sort), before and after the particles move a little.
   std::vector<Vec3> moved(n);
-  for (std::size_t k = 0; k < n; ++k) moved[k] = pos[order[k]];
+  std::vector<std::uint8_t> moved_group(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    moved[k] = pos[order[k]];
+    moved_group[k] = group[order[k]];
+  }
+  // disorder: most of a random numbering is out of cell order, none of the renumbered one
+  CHECK(NeighbourList::disorder(pos, group, r, Domain{}) > 0.3);
+  CHECK(NeighbourList::disorder(moved, moved_group, r, Domain{}) == 0.0);
   for (int pass = 0; pass < 2; ++pass) {
     CAPTURE(pass);
     if (pass == 1)

@@ -51,6 +51,10 @@ class NeighbourList {
   static constexpr std::uint8_t kUnplaced = 255;
   static std::vector<std::int32_t> cell_order(std::span<const Vec3> pos, std::span<const std::uint8_t> group,
                                               double radius, const Domain& domain);
+  // How far the particles are from that order: the share of particles that follow one of a later
+  // group or cell (0 right after the renumbering; it grows as particles cross into other cells).
+  static double disorder(std::span<const Vec3> pos, std::span<const std::uint8_t> group, double radius,
+                         const Domain& domain);
 
  private:
   struct Grid {
@@ -67,6 +71,8 @@ class NeighbourList {
     }
     long id(const Vec3& p) const { return (long(coord(p, 2)) * dims[1] + coord(p, 1)) * dims[0] + coord(p, 0); }
   };
+  static std::vector<long> order_keys(std::span<const Vec3> pos, std::span<const std::uint8_t> group, double radius,
+                                      const Domain& domain, long& last);
 
   // cell list scratch
   std::vector<std::int32_t> cell_of_, cell_start_, sorted_;

@@ -41,8 +41,8 @@ namespace scc {
   X(double, dt_min, 1e-7, "s", positive(), "a step below this stops the run (NumericalError); <= dt_max")          \
   X(double, neighbour_skin, 0.2, "l0", closed(0, 2),                                                               \
     "neighbour lists hold pairs within re + skin and are rebuilt once a particle moved skin/2")                    \
-  X(int, reorder_every, 0, "steps", at_least(0),                                                                   \
-    "particles renumbered in the neighbour grid's cell order before every this many steps (0: never); follow a particle by its id") \
+  X(double, reorder_threshold, 0.0, "-", closed(0, 1),                                                             \
+    "at a step that rebuilds the neighbour lists, the particles are renumbered in the grid's cell order when more than this share of them are out of it (0: never); follow a particle by its id") \
   X(int, max_retries, 4, "-", closed(0, 20),                                                                       \
     "a failed step (solver, runaway or leaked particle) is restored and retried with half the dt this many times") \
   X(double, dt_growth, 1.25, "-", closed(1, 10), "after a rejected step dt grows back by at most this factor per step") \
