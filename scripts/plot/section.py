@@ -10,7 +10,8 @@ and mortar particles within a slab |y - y0| < half_width, plotted x against z, o
 panel (the L-box's 0.6 m of height wants about 4).
 
 Reads the HDF5 frames that scene:run writes (frames/NNNNN/position, kind, body; body > 0 marks a
-CA's EP). Debian 12: apt-get install python3-matplotlib python3-h5py.
+CA's EP; a single-phase run, without the field, is all mortar). Debian 12: apt-get install
+python3-matplotlib python3-h5py.
 """
 import sys
 
@@ -84,7 +85,11 @@ def main():
             last = frames[names[-1]]
         else:
             last = min((frames[n] for n in names), key=lambda g: abs(float(g.attrs["time"]) - o["time"]))
-        x, kind, body = last["position"][:], last["kind"][:], last["body"][:]
+        x, kind = last["position"][:], last["kind"][:]
+        # A single-phase (SPMP) run writes no body field: all its fluid is drawn as mortar.
+        body = last["body"][:] if "body" in last else [0] * len(kind)
+        import numpy
+        body = numpy.asarray(body)
         t = float(last.attrs.get("time", float("nan")))
         sel = (kind == 0) & (abs(x[:, 1] - o["y0"]) < o["half"])
         ca, mortar = sel & (body > 0), sel & (body <= 0)
