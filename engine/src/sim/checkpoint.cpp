@@ -346,7 +346,7 @@ void Scene::Impl::read_checkpoint(const std::string& path) {
   // Particles added while the scene ran (ids from the scene's set-up on) need only a material.
   q.next_id = io::h5::read_int_attribute(m, "next_id", path);
   {
-    // By id, in any order (reorder_every renumbers the particles; a particle keeps its id).
+    // By id, in any order (reorder_threshold renumbers the particles; a particle keeps its id).
     std::vector<std::int64_t> where(static_cast<std::size_t>(std::max<std::int64_t>(p.next_id, 0)), -1);
     for (std::size_t j = 0; j < p.size(); ++j)
       if (p.id[j] >= 0 && p.id[j] < p.next_id) where[static_cast<std::size_t>(p.id[j])] = static_cast<std::int64_t>(j);

@@ -46,8 +46,7 @@ class NeighbourList {
   // the cell order of a build of this radius (cells z-major, then y, then x; a cell's particles in
   // index order), then those of group kUnplaced in index order. Renumbered so, neighbours sit near
   // each other in memory and a particle's candidates of one group come in ascending runs; the
-  // groups keep the kinds apart (walls before fluid), so that a neighbour list reads its walls,
-  // then its fluid, and a branch on the kind is predictable.
+  // groups keep the kinds apart (walls before fluid, as the scenes build them).
   static constexpr std::uint8_t kUnplaced = 255;
   static std::vector<std::int32_t> cell_order(std::span<const Vec3> pos, std::span<const std::uint8_t> group,
                                               double radius, const Domain& domain);
