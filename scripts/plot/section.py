@@ -69,6 +69,7 @@ def parse(argv):
 def main():
     o = parse(sys.argv[1:])
     import h5py
+    import numpy
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -87,9 +88,7 @@ def main():
             last = min((frames[n] for n in names), key=lambda g: abs(float(g.attrs["time"]) - o["time"]))
         x, kind = last["position"][:], last["kind"][:]
         # A single-phase (SPMP) run writes no body field: all its fluid is drawn as mortar.
-        body = last["body"][:] if "body" in last else [0] * len(kind)
-        import numpy
-        body = numpy.asarray(body)
+        body = last["body"][:] if "body" in last else numpy.zeros(len(kind), dtype=int)
         t = float(last.attrs.get("time", float("nan")))
         sel = (kind == 0) & (abs(x[:, 1] - o["y0"]) < o["half"])
         ca, mortar = sel & (body > 0), sel & (body <= 0)

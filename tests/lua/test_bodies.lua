@@ -20,12 +20,7 @@ scc.test("lattice_points, add_body and the body field", function()
   E.equal(#scene:field("position", "fluid"), 0)
 
   -- a 2 x 2 aggregate in the middle, the rest mortar
-  local agg, rest = {}, {}
-  for k = 1, #pts, 2 do
-    local x, y = pts[k], pts[k + 1]
-    if x > 0.09 and x < 0.11 and y > 0.09 and y < 0.11 then agg[#agg + 1] = { x, y }
-    else rest[#rest + 1] = x; rest[#rest + 1] = y end
-  end
+  local agg, rest = require("testutil").split_box(pts, { 0.09, 0.09 }, { 0.11, 0.11 })
   E.equal(#agg, 4)
   E.equal(scene:add_particles("mortar", rest), 396)
   E.equal(scene:add_body("ca", agg), 1)

@@ -67,12 +67,7 @@ scc.test("a settling aggregate keeps its shape and path renumbered", function()
     scene:material{ name = "mortar", density = 2000, model = "newtonian", viscosity = 5 }
     scene:material{ name = "ca", density = 2700, model = "newtonian", viscosity = 5 }
     local pts = scene:lattice_points(g.box{ min = { 0, 0 }, max = { 0.2, 0.2 } }, { formwork = tank })
-    local agg, rest = {}, {}
-    for k = 1, #pts, 2 do
-      local x, y = pts[k], pts[k + 1]
-      if x > 0.08 and x < 0.12 and y > 0.12 and y < 0.15 then agg[#agg + 1] = { x, y }
-      else rest[#rest + 1] = x; rest[#rest + 1] = y end
-    end
+    local agg, rest = require("testutil").split_box(pts, { 0.08, 0.12 }, { 0.12, 0.15 })
     scene:add_particles("mortar", rest)
     scene:add_body("ca", agg)
     scene:run{ t_end = 0.1, progress = false }

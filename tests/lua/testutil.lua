@@ -53,4 +53,17 @@ function M.block(scc, gravity)
   return s
 end
 
+-- Splits flat 2D lattice points {x1, y1, x2, y2, ...} (scene:lattice_points) by the open box
+-- lo < (x, y) < hi: the points inside as a list of {x, y} (a body for scene:add_body), the rest flat
+-- (for scene:add_particles).
+function M.split_box(pts, lo, hi)
+  local inside, rest = {}, {}
+  for k = 1, #pts, 2 do
+    local x, y = pts[k], pts[k + 1]
+    if x > lo[1] and x < hi[1] and y > lo[2] and y < hi[2] then inside[#inside + 1] = { x, y }
+    else rest[#rest + 1] = x; rest[#rest + 1] = y end
+  end
+  return inside, rest
+end
+
 return M
