@@ -11,6 +11,8 @@
 -- Wall slip with the mortar's constants (Table 4), no rebar restraint.
 --   sccflow scripts/cases/lbox_sidpmp.lua [--set spacing=0.01] [--set method=dpmp] [--set seed=2]
 --                                          [--set checkpoint=FILE [--set checkpoint_wall=600]]
+-- Timing a variant of the engine or its options from one state: `--restart FILE --max-steps N
+-- [--scene KEY=VALUE]`; the last lines give the cost and the solver iterations per step.
 -- At the default spacing of 20 mm (a quick look) every CA is at least 20 mm across, so the 5-10 mm
 -- fraction cannot be matched: the fit printed first says how far it lands.
 local scc = require "scc"
@@ -82,6 +84,16 @@ else
   print(string.format("flow NOT stopped: run ended at t = %.2f s (t_end or the step limit)", result.time))
 end
 print(string.format("%d steps; wall time %.1f s", result.steps, result.wall_time))
+if result.steps > 0 then
+  local per = function(x) return x / result.steps end
+  -- (A restarted run's figures include the steps before the checkpoint: the totals let two runs
+  -- from one checkpoint be told apart.)
+  print(string.format("per step: wall %.3f s (viscosity %.3f, pressure %.3f, neighbours %.3f), iterations viscosity %.1f, pressure %.1f" ..
+                      " (totals: wall %.2f s, %d and %d iterations)",
+                      per(result.wall_time), per(result.t_viscosity), per(result.t_pressure), per(result.t_neighbours),
+                      per(result.viscosity_iterations), per(result.pressure_iterations), result.wall_time,
+                      result.viscosity_iterations, result.pressure_iterations))
+end
 local h = lbox.heights(scene, info)
 print(string.format("heights [mm]  I %.1f  II %.1f  III %.1f  IV %.1f", h[1] * 1000, h[2] * 1000, h[3] * 1000, h[4] * 1000))
 local zones = seg.zones(seg.particles(scene, 3), seg.lbox_zones(info), { spacing = spacing })

@@ -6,10 +6,10 @@
 # every run checkpoints every 10 minutes of wall time and continues from its checkpoint when the
 # script is run again; a finished run is not run again (its last checkpoint is that of a finished
 # run, which a restart replays at once: to take a run further, delete its directory).
-#   scripts/studies/table8.sh              (from the repository root; 1 thread per run)
+#   scripts/studies/table8.sh              (from the repository root)
 # Environment (all optional):
 #   SCC_T8_METHODS="si_dpmp dpmp"   SCC_T8_SEEDS="1 2 3"   SCC_T8_SPACING=0.01 (m)
-#   SCC_T8_T_END=60 (s)             SCC_T8_JOBS=1 (runs side by side)
+#   SCC_T8_T_END=60 (s)             SCC_T8_JOBS=1 (runs side by side)   SCC_T8_THREADS=1 (per run)
 #   SCC_T8_OUT=results/table8       SCCFLOW=build/sccflow
 #   SCC_T8_SUMMARY_ONLY=1           only the table of what the runs hold now
 set -euo pipefail
@@ -20,6 +20,7 @@ seeds=${SCC_T8_SEEDS-1 2 3}
 spacing=${SCC_T8_SPACING:-0.01}
 t_end=${SCC_T8_T_END:-60}
 jobs=${SCC_T8_JOBS:-1}
+threads=${SCC_T8_THREADS:-1}
 [ -x "$bin" ] || { echo "table8.sh: no sccflow binary at $bin (build first, or set SCCFLOW)" >&2; exit 2; }
 mkdir -p "$out"
 
@@ -32,7 +33,7 @@ run_one() {
   if [ -f "$ck" ]; then restart=(--restart "$ck"); fi
   echo "== $method seed $seed at $spacing m${restart[*]:+ (continued from $ck)}: $log" >&2
   local status=0
-  "$bin" scripts/cases/lbox_sidpmp.lua --threads 1 --set method="$method" --set seed="$seed" \
+  "$bin" scripts/cases/lbox_sidpmp.lua --threads "$threads" --set method="$method" --set seed="$seed" \
     --set spacing="$spacing" --set t_end="$t_end" --set checkpoint="$ck" --set checkpoint_wall=600 \
     "${restart[@]}" --out "$dir" >>"$log" 2>&1 || status=$?
   if [ $status -ne 0 ]; then echo "   $method seed $seed failed (exit $status): see $log" >&2; return 0; fi

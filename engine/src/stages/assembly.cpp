@@ -99,7 +99,11 @@ std::vector<int> Scene::Impl::coarse_cells(const std::vector<std::int32_t>& rows
   cell.resize(rows.size());
   std::unordered_map<std::int64_t, int> id;
   for (std::size_t r = 0; r < rows.size(); ++r) {
-    const Vec3& x = p.position[rows[r]];
+    // A rigid cluster's members in one cell, that of its centre: a cell boundary through a
+    // cluster would split rows coupled rigid_viscosity_factor times more stiffly than the rest
+    // (the viscous step), and the coarse space could then not move the cluster as one.
+    const std::int32_t b = p.body[rows[r]];
+    const Vec3& x = def.coarse_bodies && b >= 0 ? bodies[static_cast<std::size_t>(b)].centre : p.position[rows[r]];
     // 21 bits an axis: 2 million cells along each, far beyond any scene.
     std::int64_t key = 0;
     for (int k = 0; k < 3; ++k)

@@ -69,6 +69,8 @@ namespace scc {
     "the two-level preconditioner serves systems of at least this many rows (below, its set-up costs more than it saves)") \
   X(int, coarse_max, 4000, "-", at_least(1),                                                                       \
     "the two-level preconditioner's cells grow beyond coarse_cell so that there are about this many at most (the coarse Cholesky's cost)") \
+  X(bool, coarse_bodies, true, "-", any(),                                                                          \
+    "two-level preconditioner: all rows of a rigid cluster in the coarse cell of its centre (false: each row in its own particle's cell)") \
   X(int, amg_reuse, 10, "-", at_least(1), "amg: solves that may share one multigrid hierarchy")                  \
   X(int, solver_max_iterations, 5000, "-", above(0), "iteration limit of cg")                                     \
   X(Vec3, body_force, Vec3::Zero(), "m/s^2", finite(), "extra acceleration (a pressure-gradient stand-in for channel flows)") \
