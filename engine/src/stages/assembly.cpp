@@ -101,7 +101,7 @@ std::vector<int> Scene::Impl::coarse_cells(const std::vector<std::int32_t>& rows
   for (std::size_t r = 0; r < rows.size(); ++r) {
     // A rigid cluster's members in one cell, that of its centre: a cell boundary through a
     // cluster would split rows coupled rigid_viscosity_factor times more stiffly than the rest
-    // (the viscous step), and the coarse space could then not move the cluster as one.
+    // (the viscous step), so that every coarse vector differing between the two cells shears it.
     const std::int32_t b = p.body[rows[r]];
     const Vec3& x = def.coarse_bodies && b >= 0 ? bodies[static_cast<std::size_t>(b)].centre : p.position[rows[r]];
     // 21 bits an axis: 2 million cells along each, far beyond any scene.
