@@ -44,14 +44,22 @@ foreach(script ${SCC_CASES})
 endforeach()
 
 # The Table 8 driver and its summary (scripts/studies/table8.sh, scripts/tools/table8.lua) on one
-# coarse SI/DPMP run of 0.1 s: the run ends, is marked "ended", and the summary reads zone A's CA
-# fraction from its last frame (the placement's 34 %); a seed not run is listed as missing.
+# coarse SI/DPMP run of 0.1 s: the run ends, is marked "ended" and recorded in the registry CSV, the
+# summary reads zone A's CA fraction from its last frame (the placement's 34 %); the driver run
+# again does not run a recorded run; the summary from the CSV alone shows its row; a seed not run
+# is listed as missing; a CSV with a wrong header is refused, naming the column.
 add_test(NAME tools.table8
-         COMMAND bash -c "set -eo pipefail; d='${CMAKE_CURRENT_BINARY_DIR}/table8'; rm -rf \"$d\" \"$d.txt\"; \
-SCCFLOW='$<TARGET_FILE:sccflow>' SCC_T8_OUT=\"$d\" SCC_T8_SPACING=0.02 SCC_T8_T_END=0.1 SCC_T8_SEEDS=1 SCC_T8_METHODS=si_dpmp \
-scripts/studies/table8.sh >\"$d.txt\" 2>&1; cat \"$d.txt\"; test -f \"$d/si_dpmp_s1/ended\"; \
-grep -Eq 'si_dpmp +[^ ]+ +0\\.10 +t_end +3[2-6]\\.[0-9]' \"$d.txt\"; \
-SCCFLOW='$<TARGET_FILE:sccflow>' '$<TARGET_FILE:sccflow>' scripts/tools/table8.lua --set runs=si_dpmp:\"$d\"/si_dpmp_s1/lbox_sidpmp.h5,dpmp:\"$d\"/none/lbox_sidpmp.h5 --set spacing=0.02 >\"$d.sum.txt\"; cat \"$d.sum.txt\"; grep 'missing' \"$d.sum.txt\" >/dev/null"
+         COMMAND bash -c "set -eo pipefail; d='${CMAKE_CURRENT_BINARY_DIR}/table8'; rm -rf \"$d\" \"$d.txt\" \"$d.csv\"; \
+export SCCFLOW='$<TARGET_FILE:sccflow>' SCC_T8_OUT=\"$d\" SCC_T8_CSV=\"$d.csv\" SCC_T8_SPACING=0.02 SCC_T8_T_END=0.1 SCC_T8_SEEDS=1 SCC_T8_METHODS=si_dpmp; \
+scripts/studies/table8.sh >\"$d.txt\" 2>&1; cat \"$d.txt\" \"$d.csv\"; test -f \"$d/si_dpmp_s1/ended\"; \
+grep -Eq '^si_dpmp,1,20,t_end,nan,0\\.10,[0-9]+,[0-9.]+,3[2-6]\\.[0-9]+,' \"$d.csv\"; \
+rm \"$d/si_dpmp_s1/ended\"; scripts/studies/table8.sh >\"$d.again.txt\" 2>&1; cat \"$d.again.txt\"; grep -q 'recorded in' \"$d.again.txt\"; \
+test ! -f \"$d/si_dpmp_s1/ended\"; test \"$(grep -c '^si_dpmp,' \"$d.csv\")\" = 1; \
+$SCCFLOW scripts/tools/table8.lua --set from=\"$d.csv\" --set spacing=0.02 >\"$d.from.txt\"; cat \"$d.from.txt\"; \
+grep -Eq 'si_dpmp +[^ ]+:seed=1 +0\\.10 +t_end +3[2-6]\\.[0-9]' \"$d.from.txt\"; \
+$SCCFLOW scripts/tools/table8.lua --set runs=si_dpmp:\"$d\"/si_dpmp_s1/lbox_sidpmp.h5,dpmp:\"$d\"/none/lbox_sidpmp.h5 --set spacing=0.02 >\"$d.sum.txt\"; cat \"$d.sum.txt\"; grep 'missing' \"$d.sum.txt\" >/dev/null; \
+sed 's/^method,/meth,/' \"$d.csv\" >\"$d.bad.csv\"; if $SCCFLOW scripts/tools/table8.lua --set from=\"$d.bad.csv\" >\"$d.bad.txt\" 2>&1; then exit 1; fi; \
+cat \"$d.bad.txt\"; grep -q \"column 1 is 'meth'\" \"$d.bad.txt\""
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.table8 PROPERTIES LABELS "lua;tools" ENVIRONMENT "${SCC_LUA_ENV}")
 
