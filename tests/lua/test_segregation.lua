@@ -103,3 +103,29 @@ scc.test("from a frame file (scc.read_frame): the same set as from the scene, wa
   os.remove(out)
   os.remove((out:gsub("%.h5$", ".xmf")))
 end)
+
+-- docs/data/paper_table8.csv (read by scripts/plot/table8.py) holds the same Table 8 means as
+-- scripts/scc/aggregates/paper.lua, which the Lua probes and R_e use.
+scc.test("docs/data/paper_table8.csv agrees with paper.table8", function()
+  local paper = require "scc.aggregates.paper"
+  local src = assert(os.getenv("SCC_SOURCE_DIR"), "SCC_SOURCE_DIR must name the source directory")
+  local fh = assert(io.open(src .. "/docs/data/paper_table8.csv", "r"))
+  local seen, header = 0, nil
+  for line in fh:lines() do
+    if not line:match("^#") then
+      if not header then
+        header = line
+        E.equal(header, "zone,layer,test1,test2,test3,mean,deviation", "paper_table8.csv header")
+      else
+        local zone, layer, a, b, c, mean = line:match("^(%u),(%a+),([%d.]+),([%d.]+),([%d.]+),([%d.]+),")
+        assert(zone, "paper_table8.csv: unreadable row: " .. line)
+        local k = zone:byte() - 64
+        near(tonumber(mean), paper.table8[layer][k], 1e-12, "Table 8 mean " .. zone .. " " .. layer)
+        E.that(tonumber(a) > 0 and tonumber(b) > 0 and tonumber(c) > 0, "three tests in row " .. line)
+        seen = seen + 1
+      end
+    end
+  end
+  fh:close()
+  E.equal(seen, 12, "rows of paper_table8.csv (4 zones x 3 layers)")
+end)

@@ -102,4 +102,28 @@ scc.test("convergence.py: Richardson where three levels fall one way, the finest
   has(out, "convergence.py: error:", "convergence.py bad file")
 end)
 
+scc.test("table8.py: the registry's runs at one spacing beside Table 8; another spacing left out; a bad method is refused", function()
+  local head = "method,seed,spacing_mm,state,t_rest_s,t_last_s,steps,wall_s,A_total,A_upper,A_lower,B_total,B_upper,B_lower," ..
+               "C_total,C_upper,C_lower,D_total,D_upper,D_lower,R_e,h1_mm,h2_mm,h3_mm,h4_mm,front_mm,engine,note\n"
+  local row = ",34,33,35,35,33,37,34,31,38,30,25,35,%s,190,180,105,35,1000,abc,\n"
+  local fh = assert(io.open(dir .. "/t8.csv", "w"))
+  fh:write(head, "si_dpmp,1,10,at rest,44.8,46.8,23401,6657" .. row:format("2.1"),
+           "si_dpmp,2,10,t_end,nan,60,30000,8000" .. row:format("2.5"),
+           "dpmp,1,10,at rest,40,42,21000,6000" .. row:format("1.9"),
+           "dpmp,1,20,at rest,30,32,5000,600" .. row:format("3.0"))
+  fh:close()
+  local measured = srcdir .. "/docs/data/paper_table8.csv"
+  local code, out = run("table8.py", ("%q --measured %q --out %q"):format(dir .. "/t8.csv", measured, dir .. "/t8.png"))
+  E.equal(code, 0, "table8.py exit code (" .. out .. ")")
+  has(out, "SI/DPMP seed 2 (t_end): R_e 2.5 %", "table8.py lists each run")
+  has(out, "3 run(s) at 10 mm drawn", "table8.py keeps the runs at 10 mm only")
+  png(dir .. "/t8.png")
+  fh = assert(io.open(dir .. "/t8_bad.csv", "w"))
+  fh:write(head, "spmp,1,10,at rest,44.8,46.8,23401,6657" .. row:format("2.1"))
+  fh:close()
+  code, out = run("table8.py", ("%q --measured %q --out %q"):format(dir .. "/t8_bad.csv", measured, dir .. "/t8_bad.png"))
+  E.equal(code, 1, "table8.py exit code with an unknown method")
+  has(out, "method 'spmp': expected si_dpmp or dpmp", "table8.py bad method")
+end)
+
 scc.test("clean up", function() E.that(os.execute(("rm -rf %q"):format(dir)), "rm -rf " .. dir) end)
