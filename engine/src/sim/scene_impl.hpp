@@ -124,7 +124,6 @@ struct Scene::Impl : State {
   mps::LatticeConstants lc;
   mps::NeighbourList nbr;
   bool lists_hidden = false;          // wall particles were hidden since the lists were made
-  double max_speed_start = 0;         // m/s, fluid and moving walls at the start of the step
   std::unique_ptr<solver::LinearSolver> pressure_solver, viscosity_solver;
   // Viscosity at the new velocity (docs/method.md): the velocity whose shear rate the rheology
   // stage reads (null: p.velocity), the extrapolated one's storage, the Picard passes' solver at
@@ -237,7 +236,7 @@ struct Scene::Impl : State {
   void reorder_particles();
   double disorder() const;
   std::vector<std::uint8_t> order_groups() const;
-  bool lists_stale(double step_motion) const;  // update_neighbours(step_motion) would rebuild
+  bool lists_stale(double dt) const;  // update_neighbours(dt) would rebuild
   void compute_bounds();  // has_bounds and bounds from the boundary particles
   // True while a script continued from a checkpoint has not yet reached the run the checkpoint
   // was written in (or after): a change it makes to the scene is in the restored state already.
@@ -310,8 +309,8 @@ struct Scene::Impl : State {
   StepReport advance(double dt);  // one attempt at a step of dt; throws on failure
   void reject(const Error& e, double& dt, int& rejected);
   void update_walls(double t_new, double dt);
-  // Rebuilds the lists if needed (step_motion: the expected motion within the step, m); true if it did.
-  bool update_neighbours(double step_motion);
+  // Rebuilds the lists if needed (dt: the step about to be taken, for the motion within it); true if it did.
+  bool update_neighbours(double dt);
   double list_radius() const;  // m: re_max + skin, the lists' radius
   void build_lists(const std::vector<Vec3>& at);  // the lists of the active particles at `at`
   // One-pass CSR assembly (stages/assembly.cpp): room per row from the caps, then the runs of
@@ -319,7 +318,7 @@ struct Scene::Impl : State {
   const RowCaps& row_caps();
   void begin_rows(LinearSystem& sys, const std::vector<std::int32_t>& cap, int rhs) const;
   void end_rows(LinearSystem& sys) const;
-  double choose_dt();  // also sets max_speed_start
+  double choose_dt();
   void compute_rheology(double dt);
   // gamma_dot = sqrt(2 D:D) of the velocity field `vel` at fluid particle i (the rheology stage's
   // corrected gradient; no-slip walls mirrored with their own velocity); if sw is given, also the

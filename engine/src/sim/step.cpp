@@ -55,10 +55,10 @@ void Scene::Impl::restore_state(const StepUndo& u) {
 StepReport Scene::step() {
   initialize();
   Impl& s = *impl_;
-  double dt = s.choose_dt();  // reads the state, writes max_speed_start only
+  double dt = s.choose_dt();  // reads the state only
   // Renumbering (stages/neighbours.cpp) only where the lists are to be rebuilt anyway: a pure
   // function of the state, so a restarted run renumbers where the uninterrupted one did.
-  if (s.def.reorder_threshold > 0 && s.fluid_count > 0 && s.lists_stale(dt * s.max_speed_start) &&
+  if (s.def.reorder_threshold > 0 && s.fluid_count > 0 && s.lists_stale(dt) &&
       s.disorder() > s.def.reorder_threshold)
     s.reorder_particles();
   s.save_state(s.undo);
@@ -180,7 +180,7 @@ StepReport Scene::Impl::advance(double dt) {
   }
 
   const long n = static_cast<long>(s.p.size());
-  rep.neighbour_rebuild = s.update_neighbours(dt * s.max_speed_start);
+  rep.neighbour_rebuild = s.update_neighbours(dt);
   double t1 = omp_get_wtime();
   rep.t_neighbours = t1 - t0;
 

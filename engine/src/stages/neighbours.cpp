@@ -5,9 +5,11 @@
 // positions x_list of their build. While no particle has moved more than skin/2 since, every pair
 // within re_max at the present positions is still in them (two particles close in by at most
 // skin). The step also uses the predicted positions r* = x + dt u*, so the test adds the motion
-// expected within the step, dt |u|max (old velocities): the lists are rebuilt when
-// 2 (max |x - x_list| + dt |u|max) > skin, when a wall particle was shown, or when the particles
-// were added, removed or reordered; a wall particle hidden in its slot (the lifting L-box gate) is
+// expected within the step, dt |u_i| (old velocities): with a_i = |x_i - x_list,i| + dt |u_i|, two
+// particles have come at most a_i + a_j closer, so the lists are rebuilt when the two largest a_i
+// add up to more than the skin (a fast particle alone, a splash or a falling drop, no longer sets
+// the pace for all: 2 (max |x - x_list| + dt |u|max) before, which it never exceeds), when a wall
+// particle was shown, or when the particles were added, removed or reordered; a wall particle hidden in its slot (the lifting L-box gate) is
 // only dropped from the lists. Every operator tests the distance of each pair
 // itself, so a longer list changes no result, only the cost; with skin = 0 (rebuilt every step
 // at the step's start) pairs that come within re during the step are missed at r*.
@@ -19,18 +21,36 @@
 
 namespace scc {
 
-bool Scene::Impl::lists_stale(double step_motion) const {
+bool Scene::Impl::lists_stale(double dt) const {
   const long n = static_cast<long>(p.size());
   if (!lists_valid || static_cast<long>(p.x_list.size()) != n) return true;
-  double worst = 0;
-#pragma omp parallel for schedule(static) reduction(max : worst)
-  for (long i = 0; i < n; ++i)
-    if (p.active[i]) worst = std::max(worst, domain.delta(p.x_list[i], p.position[i]).squaredNorm());
-  return 2.0 * (std::sqrt(worst) + step_motion) > def.neighbour_skin * def.spacing;
+  // The two largest a_i, per thread and then merged: the same two values on any thread count.
+  double first = 0, second = 0;
+  auto keep = [](double a, double& t1, double& t2) {
+    if (a > t1) {
+      t2 = t1;
+      t1 = a;
+    } else if (a > t2) {
+      t2 = a;
+    }
+  };
+#pragma omp parallel
+  {
+    double t1 = 0, t2 = 0;
+#pragma omp for schedule(static) nowait
+    for (long i = 0; i < n; ++i)
+      if (p.active[i]) keep(domain.delta(p.x_list[i], p.position[i]).norm() + dt * p.velocity[i].norm(), t1, t2);
+#pragma omp critical(scc_lists_stale)
+    {
+      keep(t1, first, second);
+      keep(t2, first, second);
+    }
+  }
+  return first + second > def.neighbour_skin * def.spacing;
 }
 
-bool Scene::Impl::update_neighbours(double step_motion) {
-  if (!lists_stale(step_motion)) {
+bool Scene::Impl::update_neighbours(double dt) {
+  if (!lists_stale(dt)) {
     if (lists_hidden) {
       const std::size_t n = p.size();
       std::vector<std::uint8_t> hidden(n);

@@ -20,7 +20,6 @@ double Scene::Impl::choose_dt() {
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.kind[i] == ParticleKind::fluid) umax = std::max(umax, p.velocity[i].norm());
   for (const auto& w : walls) umax = std::max(umax, w.velocity.norm());
-  max_speed_start = umax;
   double dt = std::min(def.dt_max, clock.dt_limit);
   if (umax > 0) dt = std::min(dt, def.courant * def.spacing / umax);
   // At rest (the first step) the velocity limit says nothing and dt_max alone would rule: bound dt
