@@ -1,5 +1,5 @@
-// Stage: neighbour lists (Verlet lists with a skin). Reads position, kind and active; writes the
-// neighbour list and x_list (scratch).
+// Stage: neighbour lists (Verlet lists with a skin). Reads position, velocity, kind and active;
+// writes the neighbour list and x_list (scratch).
 //
 // The lists hold every pair within re_max + skin (re_max = the larger of the two radii) at the
 // positions x_list of their build. While no particle has moved more than skin/2 since, every pair
@@ -9,10 +9,11 @@
 // particles have come at most a_i + a_j closer, so the lists are rebuilt when the two largest a_i
 // add up to more than the skin (a fast particle alone, a splash or a falling drop, no longer sets
 // the pace for all: 2 (max |x - x_list| + dt |u|max) before, which it never exceeds), when a wall
-// particle was shown, or when the particles were added, removed or reordered; a wall particle hidden in its slot (the lifting L-box gate) is
-// only dropped from the lists. Every operator tests the distance of each pair
-// itself, so a longer list changes no result, only the cost; with skin = 0 (rebuilt every step
-// at the step's start) pairs that come within re during the step are missed at r*.
+// particle was shown, or when the particles were added, removed or reordered; a wall particle
+// hidden in its slot (the lifting L-box gate) is only dropped from the lists. Every operator tests
+// the distance of each pair itself, so a longer list changes no result, only the cost; with
+// skin = 0 (rebuilt every step at the step's start) pairs that come within re during the step are
+// missed at r*.
 #include <omp.h>
 
 #include <algorithm>
