@@ -62,6 +62,14 @@ sed 's/^method,/meth,/' \"$d.csv\" >\"$d.bad.csv\"; if $SCCFLOW scripts/tools/ta
 cat \"$d.bad.txt\"; grep -q \"column 1 is 'meth'\" \"$d.bad.txt\""
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.table8 PROPERTIES LABELS "lua;tools" ENVIRONMENT "${SCC_LUA_ENV}")
+# The summary's arithmetic on a made-up registry (tests/tools/table8_two_runs.csv): two SI/DPMP
+# runs at 10 mm (R_e 2.3 and 2.5, zone A 33 and 35 %), one at rest; a DPMP run at 20 mm is left out.
+add_test(NAME tools.table8_summary
+         COMMAND bash -c "set -eo pipefail; out=$('$<TARGET_FILE:sccflow>' scripts/tools/table8.lua --set from=tests/tools/table8_two_runs.csv); \
+echo \"$out\"; echo \"$out\" | grep -q 'si_dpmp: R_e over 2 run(s) (1 at rest): mean 2.40 %, smallest 2.30, largest 2.50, standard deviation 0.14'; \
+echo \"$out\" | grep -q 'A 34.0 +- 1.4 (33.0 +- 1.4 / 35.0 +- 1.4), B 35.0 +- 0.0'; ! echo \"$out\" | grep -q '^dpmp'"
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools.table8_summary PROPERTIES LABELS "lua;tools" ENVIRONMENT "${SCC_LUA_ENV}")
 
 # Short versions of the two-phase validation scripts (docs/validation.md (f) and (g)), with the
 # scripts' own bounds; the full runs are by hand. Rows go to the build tree, not results/.

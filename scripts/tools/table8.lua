@@ -2,7 +2,7 @@
 -- of scripts/cases/lbox_sidpmp.lua), the CA volume fraction of zones A-D (total, upper and lower
 -- layer) at its last frame, R_e against Table 8's measured means, and per method the mean and
 -- the spread (smallest, largest, sample standard deviation) of R_e over the runs, beside the
--- paper's own (Table 9). A run still going is read at its last frame and marked so: its figures
+-- paper's own (Table 9), and each zone's fractions as mean +- sample standard deviation. A run still going is read at its last frame and marked so: its figures
 -- are not those at rest.
 --   sccflow scripts/tools/table8.lua --set runs=si_dpmp:A.h5,si_dpmp:B.h5,dpmp:C.h5 [--set spacing=0.01]
 --     [--set record=docs/data/table8_runs.csv] [--set from=docs/data/table8_runs.csv]
@@ -175,10 +175,10 @@ print(("CA volume fraction [%%] per zone at each run's last frame: total (upper 
        "A %.1f B %.1f C %.1f D %.1f"):format(t8.total[1], t8.total[2], t8.total[3], t8.total[4]))
 print(("%-8s %-44s %7s  %-7s %-20s %-20s %-20s %-20s %7s"):format("method", "run", "t (s)", "state", "A", "B", "C", "D", "R_e (%)"))
 local by_method, order = {}, {}
-local function count(method, re, rest)
+local function count(method, re, rest, z)
   if not by_method[method] then by_method[method] = {}; order[#order + 1] = method end
   local m = by_method[method]
-  m[#m + 1] = { re = re, rest = rest }
+  m[#m + 1] = { re = re, rest = rest, z = z }
 end
 local function print_row(method, label, t, state, z, re)
   local cells = {}
@@ -191,7 +191,7 @@ for _, r in ipairs(registry) do
   local z = {}
   for k, name in ipairs(names) do z[k] = { r[name .. "_total"], r[name .. "_upper"], r[name .. "_lower"] } end
   print_row(r.method, ("%s:seed=%d"):format(from, r.seed), r.t_last_s, r.state, z, r.R_e)
-  if r.R_e == r.R_e then count(r.method, r.R_e, r.state == "at rest") end
+  if r.R_e == r.R_e then count(r.method, r.R_e, r.state == "at rest", z) end
 end
 
 local new_rows = {}
@@ -223,7 +223,7 @@ for item in list:gmatch("[^,]+") do
     local state = exists(beside("done")) and "at rest" or exists(beside("ended")) and "t_end" or "going"
     local re = not empty and seg.deviation(sim, t8.total) or 0 / 0
     print_row(method, run, frame.time, state, z, re)
-    if re == re then count(method, re, state == "at rest") end
+    if re == re then count(method, re, state == "at rest", z) end
     if record ~= "" and state ~= "going" then
       if not seed then
         error(("table8: record: the seed of %s is not known: its directory is not named %s_sSEED " ..
@@ -265,4 +265,20 @@ for _, method in ipairs(order) do
   print(("%s: R_e over %d run(s) (%d at rest): mean %.2f %%, smallest %.2f, largest %.2f, standard deviation %s; " ..
          "paper (Table 9, No. 1) %.1f %%"):format(method, #m, resting, mean, lo, hi, sd == sd and ("%.2f"):format(sd) or "-",
          paper.table9[1][method]))
+  -- The zones over the same runs: mean and sample standard deviation of each fraction.
+  local cells = {}
+  for k = 1, 4 do
+    local parts = {}
+    for layer = 1, 3 do
+      local sum, sq = 0, 0
+      for _, r in ipairs(m) do sum = sum + r.z[k][layer] end
+      local zm = sum / #m
+      for _, r in ipairs(m) do sq = sq + (r.z[k][layer] - zm) ^ 2 end
+      local zs = #m > 1 and math.sqrt(sq / (#m - 1)) or 0 / 0
+      parts[layer] = zs == zs and ("%.1f +- %.1f"):format(zm, zs) or ("%.1f"):format(zm)
+    end
+    cells[k] = ("%s %s (%s / %s)"):format(names[k], parts[1], parts[2], parts[3])
+  end
+  print(("%s: zones over the same runs, mean (+- standard deviation) [%%], total (upper / lower): %s"):format(method,
+        table.concat(cells, ", ")))
 end
