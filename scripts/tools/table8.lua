@@ -2,8 +2,8 @@
 -- of scripts/cases/lbox_sidpmp.lua), the CA volume fraction of zones A-D (total, upper and lower
 -- layer) at its last frame, R_e against Table 8's measured means, and per method the mean and
 -- the spread (smallest, largest, sample standard deviation) of R_e over the runs, beside the
--- paper's own (Table 9), and each zone's fractions as mean +- sample standard deviation. A run still going is read at its last frame and marked so: its figures
--- are not those at rest.
+-- paper's own (Table 9), and each zone's fractions as mean +- sample standard deviation. A run
+-- still going is read at its last frame and marked so: its figures are not those at rest.
 --   sccflow scripts/tools/table8.lua --set runs=si_dpmp:A.h5,si_dpmp:B.h5,dpmp:C.h5 [--set spacing=0.01]
 --     [--set record=docs/data/table8_runs.csv] [--set from=docs/data/table8_runs.csv]
 -- runs: method:file pairs, comma-separated (method si_dpmp or dpmp); a file that does not exist
@@ -18,8 +18,8 @@
 -- rest, its steps, wall time and the engine commit(s) it ran with. A row already there is kept:
 -- delete it to record the run again.
 -- from: a CSV of that form whose rows at the spacing given enter the table and the mean and spread
--- (the runs of earlier sessions); defaults to record. A run given in runs that has a row there is shown once, from its
--- row.
+-- (the runs of earlier sessions); defaults to record. A run given in runs that has a row there is
+-- shown once, from its row.
 local scc = require "scc"
 local lbox = require "scc.lbox"
 local seg = require "scc.segregation"
@@ -252,16 +252,23 @@ if #new_rows > 0 then
   print(("recorded %d run(s) in %s"):format(#new_rows, record))
 end
 
+-- Mean and sample standard deviation (NaN for fewer than two) of value(r) over the runs m.
+local function mean_sd(m, value)
+  local sum, sq = 0, 0
+  for _, r in ipairs(m) do sum = sum + value(r) end
+  local mean = sum / #m
+  for _, r in ipairs(m) do sq = sq + (value(r) - mean) ^ 2 end
+  return mean, #m > 1 and math.sqrt(sq / (#m - 1)) or 0 / 0
+end
+
 print()
 for _, method in ipairs(order) do
-  local m, s, lo, hi, resting = by_method[method], 0, math.huge, -math.huge, 0
+  local m, lo, hi, resting = by_method[method], math.huge, -math.huge, 0
   for _, r in ipairs(m) do
-    s, lo, hi = s + r.re, math.min(lo, r.re), math.max(hi, r.re)
+    lo, hi = math.min(lo, r.re), math.max(hi, r.re)
     if r.rest then resting = resting + 1 end
   end
-  local mean, var = s / #m, 0
-  for _, r in ipairs(m) do var = var + (r.re - mean) ^ 2 end
-  local sd = #m > 1 and math.sqrt(var / (#m - 1)) or 0 / 0
+  local mean, sd = mean_sd(m, function(r) return r.re end)
   print(("%s: R_e over %d run(s) (%d at rest): mean %.2f %%, smallest %.2f, largest %.2f, standard deviation %s; " ..
          "paper (Table 9, No. 1) %.1f %%"):format(method, #m, resting, mean, lo, hi, sd == sd and ("%.2f"):format(sd) or "-",
          paper.table9[1][method]))
@@ -270,11 +277,7 @@ for _, method in ipairs(order) do
   for k = 1, 4 do
     local parts = {}
     for layer = 1, 3 do
-      local sum, sq = 0, 0
-      for _, r in ipairs(m) do sum = sum + r.z[k][layer] end
-      local zm = sum / #m
-      for _, r in ipairs(m) do sq = sq + (r.z[k][layer] - zm) ^ 2 end
-      local zs = #m > 1 and math.sqrt(sq / (#m - 1)) or 0 / 0
+      local zm, zs = mean_sd(m, function(r) return r.z[k][layer] end)
       parts[layer] = zs == zs and ("%.1f +- %.1f"):format(zm, zs) or ("%.1f"):format(zm)
     end
     cells[k] = ("%s %s (%s / %s)"):format(names[k], parts[1], parts[2], parts[3])
