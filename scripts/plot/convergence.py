@@ -155,7 +155,7 @@ def main(argv):
                             color=line.get_color())
         lo, hi = min(walls[case]), max(walls[case])
         ax.set_xlim(lo / 1.6, hi * 1.6)  # every run's wall time, the reference runs' too
-        ax.set_xlabel("wall time of the run (s, 1 thread)")
+        ax.set_xlabel("wall time of the run (s; threads per run: docs/convergence.md)")
         ax.set_ylabel("|value - reference| / |reference|")
         ax.set_title("%s: difference from the reference against run time\n(labels: l0 in mm; the reference level itself is not drawn)" % NAMES.get(case, case), fontsize=10)
         ax.grid(True, which="both", alpha=0.3)

@@ -10,7 +10,7 @@ and mortar particles within a slab |y - y0| < half_width, plotted x against z, o
 panel (the L-box's 0.6 m of height wants about 4).
 
 Reads the HDF5 frames that scene:run writes (frames/NNNNN/position, kind, body; body > 0 marks a
-CA's EP; a single-phase run, without the field, is all mortar). Debian 12: apt-get install
+CA's EP; a single-phase run, without the field, is drawn as one concrete). Debian 12: apt-get install
 python3-matplotlib python3-h5py.
 """
 import sys
@@ -87,14 +87,17 @@ def main():
         else:
             last = min((frames[n] for n in names), key=lambda g: abs(float(g.attrs["time"]) - o["time"]))
         x, kind = last["position"][:], last["kind"][:]
-        # A single-phase (SPMP) run writes no body field: all its fluid is drawn as mortar.
-        body = last["body"][:] if "body" in last else numpy.zeros(len(kind), dtype=int)
+        # A single-phase (SPMP) run writes no body field: its fluid is the concrete itself.
+        two_phase = "body" in last
+        body = last["body"][:] if two_phase else numpy.zeros(len(kind), dtype=int)
         t = float(last.attrs.get("time", float("nan")))
         sel = (kind == 0) & (abs(x[:, 1] - o["y0"]) < o["half"])
         ca, mortar = sel & (body > 0), sel & (body <= 0)
         ax = axes[k][0]
-        ax.scatter(x[mortar, 0], x[mortar, 2], s=9, c="#7b6ca8", label="mortar (%d)" % mortar.sum())
-        ax.scatter(x[ca, 0], x[ca, 2], s=9, c="#e8b400", label="CA EPs (%d)" % ca.sum())
+        ax.scatter(x[mortar, 0], x[mortar, 2], s=9, c="#7b6ca8",
+                   label="%s (%d)" % ("mortar" if two_phase else "concrete (SPMP)", mortar.sum()))
+        if two_phase:
+            ax.scatter(x[ca, 0], x[ca, 2], s=9, c="#e8b400", label="CA EPs (%d)" % ca.sum())
         title = o["titles"][k] if o["titles"] else run
         ax.set_title("%s, t = %.2f s, |y - %.3g| < %.3g m" % (title, t, o["y0"], o["half"]), fontsize=10)
         ax.set_xlabel("x (m)")
