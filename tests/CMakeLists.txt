@@ -47,12 +47,15 @@ endforeach()
 # coarse SI/DPMP run of 0.1 s: the run ends, is marked "ended" and recorded in the registry CSV, the
 # summary reads zone A's CA fraction from its last frame (the placement's 34 %); the driver run
 # again does not run a recorded run; the summary from the CSV alone shows its row; a seed not run
-# is listed as missing; a CSV with a wrong header is refused, naming the column.
+# is listed as missing; a CSV with a wrong header is refused, naming the column; a pauses file
+# beside the run puts its paused seconds and the running time into the row's note.
 add_test(NAME tools.table8
          COMMAND bash -c "set -eo pipefail; d='${CMAKE_CURRENT_BINARY_DIR}/table8'; rm -rf \"$d\" \"$d.txt\" \"$d.csv\"; \
 export SCCFLOW='$<TARGET_FILE:sccflow>' SCC_T8_OUT=\"$d\" SCC_T8_CSV=\"$d.csv\" SCC_T8_SPACING=0.02 SCC_T8_T_END=0.1 SCC_T8_SEEDS=1 SCC_T8_METHODS=si_dpmp; \
+mkdir -p \"$d/si_dpmp_s1\"; echo 'kill -STOP for 1 s' >\"$d/si_dpmp_s1/pauses\"; \
 scripts/studies/table8.sh >\"$d.txt\" 2>&1; cat \"$d.txt\" \"$d.csv\"; test -f \"$d/si_dpmp_s1/ended\"; \
 grep -Eq '^si_dpmp,1,20,t_end,nan,0\\.10,[0-9]+,[0-9.]+,3[2-6]\\.[0-9]+,' \"$d.csv\"; \
+grep -Eq ',paused 1 s \\(kill -STOP; the run.s pauses file\\): [0-9-]+ s running$' \"$d.csv\"; \
 rm \"$d/si_dpmp_s1/ended\"; scripts/studies/table8.sh >\"$d.again.txt\" 2>&1; cat \"$d.again.txt\"; grep -q 'recorded in' \"$d.again.txt\"; \
 test ! -f \"$d/si_dpmp_s1/ended\"; test \"$(grep -c '^si_dpmp,' \"$d.csv\")\" = 1; \
 $SCCFLOW scripts/tools/table8.lua --set from=\"$d.csv\" --set spacing=0.02 >\"$d.from.txt\"; cat \"$d.from.txt\"; \

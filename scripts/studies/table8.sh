@@ -11,6 +11,9 @@
 # runs' frames do not outlive the machine: a run with a row is not run again (delete the row to
 # redo it), and the summary's mean and spread are over every row at the spacing, from whichever
 # session made it.
+# A run paused for measurements beside it (kill -STOP) gets a line "... for N s ..." per pause in
+# a file "pauses" in its directory (written by hand); its row's note then gives the paused seconds
+# and the running time.
 #   scripts/studies/table8.sh              (from the repository root)
 # Environment (all optional):
 #   SCC_T8_METHODS="si_dpmp dpmp"   SCC_T8_SEEDS="1 2 3"   SCC_T8_SPACING=0.01 (m)

@@ -144,6 +144,16 @@ local function beside_info(run)
     fh:close()
     if #list_e > 0 then info.engine = table.concat(list_e, "+") end
   end
+  -- A run paused for measurements beside it (kill -STOP) has a file "pauses" in its directory,
+  -- a line per pause that says "for N s"; the row's note gives their sum and the running time
+  -- (wall_s stays the wall time the run printed).
+  fh = io.open(dir .. "/pauses", "r")
+  if fh then
+    local paused = 0
+    for line in fh:lines() do paused = paused + (tonumber(line:match("for (%d+%.?%d*) s")) or 0) end
+    fh:close()
+    info.note = ("paused %.0f s (kill -STOP; the run's pauses file): %.0f s running"):format(paused, info.wall - paused)
+  end
   return info
 end
 
@@ -233,7 +243,7 @@ for item in list:gmatch("[^,]+") do
       local row = { method = method, seed = seed, spacing_mm = mm, state = state, t_rest_s = info.t_rest,
                     t_last_s = frame.time, steps = info.steps, wall_s = info.wall, R_e = re, h1_mm = info.h[1],
                     h2_mm = info.h[2], h3_mm = info.h[3], h4_mm = info.h[4], front_mm = info.front,
-                    engine = info.engine, note = "" }
+                    engine = info.engine, note = info.note or "" }
       for k, name in ipairs(names) do
         row[name .. "_total"], row[name .. "_upper"], row[name .. "_lower"] = z[k][1], z[k][2], z[k][3]
       end
