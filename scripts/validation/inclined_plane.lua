@@ -109,12 +109,16 @@ for _, deg in ipairs(angles) do
   end
   if scc.param("fastest", 0) > 0 then  -- the fastest particles at the end: where is the motion?
     local v, x, plug = scene:field("velocity", "fluid"), scene:field("position", "fluid"), scene:field("plug", "fluid")
+    local pr, surf = scene:field("pressure", "fluid"), scene:field("surface", "fluid")
     local idx = {}
     for i = 1, #v do idx[i] = i end
     table.sort(idx, function(a, b) return v[a][1] ^ 2 + v[a][2] ^ 2 > v[b][1] ^ 2 + v[b][2] ^ 2 end)
     for k = 1, math.min(scc.param("fastest", 0), #idx) do
       local i = idx[k]
-      print(string.format("    fastest: x %7.1f mm  y %6.1f mm  u (%.2e, %.2e) m/s  plug %d", 1e3 * x[i][1], 1e3 * x[i][2], v[i][1], v[i][2], plug[i]))
+      -- Against the hydrostatic pressure of its column: rho g cos(alpha) (h(x) - y).
+      local hx = scene:surface_height{ x = x[i][1], radius = 0.5 * l0 }
+      print(string.format("    fastest: x %7.1f mm  y %6.1f mm  u (%.2e, %.2e) m/s  plug %d  p %7.1f Pa (hydrostatic %7.1f)  surface %d",
+        1e3 * x[i][1], 1e3 * x[i][2], v[i][1], v[i][2], plug[i], pr[i], rho * gv * math.cos(alpha) * (hx - x[i][2]), surf[i]))
     end
   end
   if scc.param("profile", 0) ~= 0 then
