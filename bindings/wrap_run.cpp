@@ -27,7 +27,7 @@ const LuaKey kRunLuaKeys[4] = {
 namespace {
 
 void push_step_report(lua_State* L, const StepReport& r) {
-  lua_createtable(L, 0, 18);
+  lua_createtable(L, 0, 19);
   set_integer(L, "step", r.step);
   set_number(L, "time", r.time);
   set_number(L, "dt", r.dt);
@@ -37,6 +37,7 @@ void push_step_report(lua_State* L, const StepReport& r) {
   set_number(L, "pressure_residual", r.pressure_residual);
   set_integer(L, "collisions", r.collisions);
   set_integer(L, "surface_particles", r.surface_particles);
+  set_integer(L, "cavity_particles", r.cavity_particles);
   set_integer(L, "rejected", r.rejected);
   set_integer(L, "removed", r.removed);
   set_integer(L, "poured", r.poured);

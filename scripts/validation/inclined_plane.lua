@@ -47,6 +47,7 @@ local projection = scc.param("projection", 1) ~= 0
 local bound_l0 = scc.param("bound", 1.0)
 local angles = scc.param_list("angles", "20,30,45")
 local resolutions = scc.param_list("resolutions", scc.param("n", "10"))
+local trace = scc.param("trace", 0) ~= 0  -- print the front at every sample (every `every` s)
 
 local function lubrication_x(h, alpha) -- distance behind the front at which the deposit is h deep
   return -(h + hc * math.log(1 - h / hc)) / math.tan(alpha)
@@ -83,6 +84,7 @@ for _, deg in ipairs(angles) do
   while t < t_end - 1e-9 and not (rest_since and t - rest_since >= hold - 1e-9) do
     local r = scene:run{ t_end = math.min(t + every, t_end), progress = false }
     steps, t = steps + r.steps, scene:time()
+    if trace then print(string.format("    t %6.2f s  front %6.1f mm", t, 1e3 * scene:flow_front{ axis = "x", sign = 1 })) end
     local s = scene:box_stats{ min = { -1, -1 }, max = { 2 * length, 2 }, field = "speed" }
     mean_u = s.mean
     local v = scene:field("velocity", "fluid")

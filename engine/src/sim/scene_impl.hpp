@@ -344,7 +344,13 @@ struct Scene::Impl : State {
   int surface_guard();  // fluid kept 0.3 l0 off wall surfaces; returns how many were put back
   double wall_push(std::size_t i, std::int32_t& jw) const;  // surface_guard's push for one particle
   int body_wall_guard(RigidBody& b);  // the surface guard for a body after its pose update
-  void free_surface();
+  // Sets number_density and surface; returns the fluid particles of closed cavities that
+  // surface_open_count took off the free surface (0 with the option off).
+  int free_surface();
+  int open_cavities();  // surface_open_count (stages/pressure.cpp)
+  std::vector<float> surface_neighbours;  // free_surface: each particle's neighbour count within re_density
+  std::vector<std::int32_t> cavity_root;  // open_cavities: union-find parents over the flagged fluid
+  std::vector<char> cavity_open;          // open_cavities: per set root, the set reaches the open surface
   void solve_pressure(double dt, StepReport& rep);
   // The coarse cells of the two-level preconditioner (scene options coarse_cell, in l0, and
   // coarse_max; stages/assembly.cpp): for each row, its particle's cubic cell, numbered 0, 1, ... in the order the

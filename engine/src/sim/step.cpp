@@ -209,7 +209,7 @@ StepReport Scene::Impl::advance(double dt) {
     else s.p.r_star[i] = s.p.position[i];
   }
   rep.collisions = s.collision_guard(dt, s.p.r_star, s.p.u_star);
-  s.free_surface();
+  rep.cavity_particles = s.free_surface();
   double t4 = omp_get_wtime();
   s.solve_pressure(dt, rep);
   double t5 = omp_get_wtime();

@@ -23,8 +23,9 @@ using stages::is_boundary;
 // re_laplacian (occluded pairs do not count) are dry: out of the PPE, and met there as no-flux
 // neighbours, not as p = 0 ones (surface = 2). Bars met
 // through their geometry add their hole's share to n* and the count (stages/bars.cpp) in place
-// of their particles'.
-void Scene::Impl::free_surface() {
+// of their particles'. With surface_open_count, open_cavities then takes the flags off closed
+// cavities.
+int Scene::Impl::free_surface() {
   const double re = def.re_density * def.spacing;
   const double re_l = def.re_laplacian * def.spacing;
   const double n0 = lc.n0_density;
@@ -33,6 +34,8 @@ void Scene::Impl::free_surface() {
   const double beta_stay = std::min(beta + def.surface_hysteresis, 1.0);
   const double cmin_stay = (def.surface_count + def.surface_hysteresis) * lc.count0;
   const long n = static_cast<long>(p.size());
+  const bool cavities = def.surface_open_count > 0;
+  if (cavities) surface_neighbours.resize(n);
   // Dynamic: a scene's fluid comes in one run of indices (walls first), and halves by index
   // left one thread idle (docs/benchmarks.md, session 13).
 #pragma omp parallel for schedule(dynamic, 256)
@@ -66,6 +69,7 @@ void Scene::Impl::free_surface() {
       }
     if (!bar_refs.empty() && p.kind[i] == ParticleKind::fluid) add_bar_density(p.r_star[i], nd, cnt);
     p.number_density[i] = nd;
+    if (cavities) surface_neighbours[i] = static_cast<float>(cnt);
     // 1: free surface (p = 0); 2: a dry wall particle, out of the PPE and a no-flux neighbour.
     // surface_hysteresis: a particle that was on the free surface leaves it only past a margin;
     // without it a particle whose count hovers at cmin flipped between p = 0 and p of its depth
@@ -74,6 +78,53 @@ void Scene::Impl::free_surface() {
     const bool on = was ? nd < beta_stay * n0 && cnt < cmin_stay : nd < beta * n0 && cnt < cmin;
     p.surface[i] = !fluid_near ? 2 : on ? 1 : 0;
   }
+  return cavities ? open_cavities() : 0;
+}
+
+// Closed cavities (surface_open_count = s > 0). The test above flags a particle by its own
+// neighbourhood only, so a fluid particle beside a packing defect deep in a resting deposit
+// (one missing neighbour or two) can be flagged like one on the open surface, take p = 0 and
+// draw its neighbours into it: the numerical creep of the inclined-plane deposit at n = 20
+// (docs/validation.md (i)). On the open surface the empty half-space leaves about 0.7 N0
+// neighbours (0.69 in 3D, 0.67 in 2D on a flat lattice surface), beside a defect more. So the
+// flagged fluid particles are joined into sets (pairs within re_density), and a set in which no
+// particle has fewer than s N0 neighbours is a closed cavity: its particles lose the flag and
+// take part in the PPE like interior ones (the density source then closes the defect). A set
+// that reaches the open surface anywhere keeps all its flags, so the flags of a surface's deeper
+// rim, of drops and of jets stay as they were. Wall particles keep theirs.
+int Scene::Impl::open_cavities() {
+  const long n = static_cast<long>(p.size());
+  const double open_count = def.surface_open_count * lc.count0;
+  const double re = def.re_density * def.spacing;
+  cavity_root.assign(n, -1);
+  auto flagged = [&](std::int32_t i) { return p.kind[i] == ParticleKind::fluid && p.surface[i] == 1; };
+  auto root = [&](std::int32_t i) {
+    while (cavity_root[i] != i) i = cavity_root[i] = cavity_root[cavity_root[i]];  // path halving
+    return i;
+  };
+  for (long i = 0; i < n; ++i)
+    if (flagged(static_cast<std::int32_t>(i))) cavity_root[i] = static_cast<std::int32_t>(i);
+  for (long i = 0; i < n; ++i) {
+    if (cavity_root[i] < 0) continue;
+    for (auto j : nbr.near(i)) {
+      if (j <= i || cavity_root[j] < 0) continue;
+      if (domain.delta(p.r_star[i], p.r_star[j]).norm() >= re) continue;
+      const std::int32_t a = root(static_cast<std::int32_t>(i)), b = root(j);
+      if (a != b) cavity_root[std::max(a, b)] = std::min(a, b);
+    }
+  }
+  // A set is open once any of its particles is (the mark sits on the set's root).
+  std::vector<char>& open = cavity_open;
+  open.assign(n, 0);
+  for (long i = 0; i < n; ++i)
+    if (cavity_root[i] >= 0 && surface_neighbours[i] < open_count) open[root(static_cast<std::int32_t>(i))] = 1;
+  int closed = 0;
+  for (long i = 0; i < n; ++i)
+    if (cavity_root[i] >= 0 && !open[root(static_cast<std::int32_t>(i))]) {
+      p.surface[i] = 0;
+      ++closed;
+    }
+  return closed;
 }
 
 // PPE with the mixed source of Tanaka and Masunaga (2010):

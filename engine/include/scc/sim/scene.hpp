@@ -34,6 +34,8 @@ namespace scc {
   X(double, surface_count, 0.85, "-", open_closed(0, 1), "... and the neighbour count < this share of N0")        \
   X(double, surface_hysteresis, 0.1, "-", closed(0, 0.5),                                                          \
     "h: a fluid particle on the free surface last step stays on it while n* < min(beta + h, 1) n0 and its neighbour count < (surface_count + h) N0 (no flag that chatters from step to step); 0: none") \
+  X(double, surface_open_count, 0.0, "-", closed(0, 1),                                                         \
+    "s: a connected set of free-surface fluid particles keeps its flags only if one of them has fewer than s N0 neighbours (the open surface; about 0.7 N0 on a flat one); a set without one is a closed cavity in the fluid and its particles take part in the PPE; 0: every flag kept") \
   X(double, courant, 0.2, "-", open_closed(0, 1), "dt <= courant l0 / |u|max and <= c sqrt(l0 / |g + f|), c = courant_acceleration or else courant") \
   X(double, courant_acceleration, 0.0, "-", closed(0, 1),                                                        \
     "the number of the acceleration bound dt <= c sqrt(l0 / |g + f|) (stability of the pressure predictor); 0: courant") \
@@ -179,6 +181,7 @@ struct StepReport {
   double pressure_residual = 0;
   int collisions = 0;     // pairs pushed apart by the collision guard + particles put back off a wall surface
   int surface_particles = 0;
+  int cavity_particles = 0;  // surface_open_count: fluid particles of closed cavities, kept in the PPE
   bool neighbour_rebuild = false;  // the neighbour lists were rebuilt in this step
   int removed = 0;        // fluid particles that went over the top of the formwork, taken out
   int poured = 0;         // fluid particles poured by inlets after the step
