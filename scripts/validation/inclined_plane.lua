@@ -22,7 +22,9 @@
 -- and the largest fluid speed at the end, the plateau depth (the mean column depth between x = h_c
 -- and the middle of the deposit) against h_c, its error, and the profile's RMS difference from the
 -- lubrication profile pinned at the measured front, over the columns from the middle of the
--- deposit to the front.
+-- deposit to the front. Diagnostics: `--set fastest=N` (the N fastest particles at the end, with
+-- pressure, plug and surface flag), `--set profile=1` (the column depths), `--set trace=1` (the
+-- front at every sample).
 -- Rest: sampled every `every` s, at rest when the mean fluid speed is below u_rest (1e-4 m/s) and
 -- the largest below u_rest_max (1e-3 m/s); the time to rest is the first sample from which that
 -- holds to the end; the run ends once it has held for `hold` s (1 s) or at t_end. Not at rest by
