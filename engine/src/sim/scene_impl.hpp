@@ -349,8 +349,8 @@ struct Scene::Impl : State {
   int free_surface();
   int open_cavities();  // surface_open_count (stages/pressure.cpp)
   std::vector<float> surface_neighbours;  // free_surface: each particle's neighbour count within re_density
-  std::vector<std::int32_t> cavity_root;  // open_cavities: union-find parents over the flagged fluid
-  std::vector<char> cavity_open;          // open_cavities: per set root, the set reaches the open surface
+  std::vector<char> cavity_seen;          // open_cavities: the particle's set has been walked
+  std::vector<std::int32_t> cavity_set;   // open_cavities: the members of the set being walked
   void solve_pressure(double dt, StepReport& rep);
   // The coarse cells of the two-level preconditioner (scene options coarse_cell, in l0, and
   // coarse_max; stages/assembly.cpp): for each row, its particle's cubic cell, numbered 0, 1, ... in the order the

@@ -96,34 +96,30 @@ int Scene::Impl::open_cavities() {
   const long n = static_cast<long>(p.size());
   const double open_count = def.surface_open_count * lc.count0;
   const double re = def.re_density * def.spacing;
-  cavity_root.assign(n, -1);
   auto flagged = [&](std::int32_t i) { return p.kind[i] == ParticleKind::fluid && p.surface[i] == 1; };
-  auto root = [&](std::int32_t i) {
-    while (cavity_root[i] != i) i = cavity_root[i] = cavity_root[cavity_root[i]];  // path halving
-    return i;
-  };
-  for (long i = 0; i < n; ++i)
-    if (flagged(static_cast<std::int32_t>(i))) cavity_root[i] = static_cast<std::int32_t>(i);
-  for (long i = 0; i < n; ++i) {
-    if (cavity_root[i] < 0) continue;
-    for (auto j : nbr.near(i)) {
-      if (j <= i || cavity_root[j] < 0) continue;
-      if (domain.delta(p.r_star[i], p.r_star[j]).norm() >= re) continue;
-      const std::int32_t a = root(static_cast<std::int32_t>(i)), b = root(j);
-      if (a != b) cavity_root[std::max(a, b)] = std::min(a, b);
-    }
-  }
-  // A set is open once any of its particles is (the mark sits on the set's root).
-  std::vector<char>& open = cavity_open;
-  open.assign(n, 0);
-  for (long i = 0; i < n; ++i)
-    if (cavity_root[i] >= 0 && surface_neighbours[i] < open_count) open[root(static_cast<std::int32_t>(i))] = 1;
+  std::vector<char>& seen = cavity_seen;
+  std::vector<std::int32_t>& set = cavity_set;
+  seen.assign(n, 0);
   int closed = 0;
-  for (long i = 0; i < n; ++i)
-    if (cavity_root[i] >= 0 && !open[root(static_cast<std::int32_t>(i))]) {
-      p.surface[i] = 0;
-      ++closed;
+  for (long seed = 0; seed < n; ++seed) {
+    if (seen[seed] || !flagged(static_cast<std::int32_t>(seed))) continue;
+    // The set of `seed`, breadth first (as the plugs in stages/plugs.cpp); open once any member is.
+    set.assign(1, static_cast<std::int32_t>(seed));
+    seen[seed] = 1;
+    bool open = false;
+    for (std::size_t k = 0; k < set.size(); ++k) {
+      const auto i = set[k];
+      open = open || surface_neighbours[i] < open_count;
+      for (auto j : nbr.near(i)) {
+        if (seen[j] || !flagged(j) || domain.delta(p.r_star[i], p.r_star[j]).norm() >= re) continue;
+        seen[j] = 1;
+        set.push_back(j);
+      }
     }
+    if (open) continue;
+    for (auto i : set) p.surface[i] = 0;
+    closed += static_cast<int>(set.size());
+  }
   return closed;
 }
 
