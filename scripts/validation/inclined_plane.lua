@@ -28,7 +28,9 @@
 -- Rest: sampled every `every` s, at rest when the mean fluid speed is below u_rest (1e-4 m/s) and
 -- the largest below u_rest_max (1e-3 m/s); the time to rest is the first sample from which that
 -- holds to the end; the run ends once it has held for `hold` s (1 s) or at t_end. Not at rest by
--- t_end fails (`--set require_rest=0`: not checked, only printed).
+-- t_end fails (`--set require_rest=0`: not checked, only printed). Also printed: the
+-- mean fluid speed averaged over the samples of the last `window` s (2 s), a steadier figure than
+-- the last sample's; `--set mean_max=U` checks it against U (m/s).
 -- Depth of a column: the highest fluid particle within l0/2 of x, plus l0/2 (scene:surface_height).
 -- Bound: plateau depth within `bound` l0 (default 1, one particle layer: the depth is read from
 -- particle centres, so it is known to l0) of h_c, i.e. 10 % at n = 10 and 5 % at n = 20.
@@ -83,12 +85,14 @@ for _, deg in ipairs(angles) do
   scene:fill(g.box{ min = { 0, 0 }, max = { 4 * hc, 3 * hc } }, m, { formwork = tank })
   local rest_since, t, steps = nil, 0, 0
   local mean_u, max_u = 0, 0
+  local samples = {}  -- {t, mean speed} at every sample, for the mean over the last `window` s
   while t < t_end - 1e-9 and not (rest_since and t - rest_since >= hold - 1e-9) do
     local r = scene:run{ t_end = math.min(t + every, t_end), progress = false }
     steps, t = steps + r.steps, scene:time()
     if trace then print(string.format("    t %6.2f s  front %6.1f mm", t, 1e3 * scene:flow_front{ axis = "x", sign = 1 })) end
     local s = scene:box_stats{ min = { -1, -1 }, max = { 2 * length, 2 }, field = "speed" }
     mean_u = s.mean
+    samples[#samples + 1] = { t, s.mean }
     local v = scene:field("velocity", "fluid")
     max_u = 0
     for i = 1, #v do max_u = math.max(max_u, math.sqrt(v[i][1] ^ 2 + v[i][2] ^ 2)) end
@@ -141,6 +145,16 @@ for _, deg in ipairs(angles) do
     1e3 * plateau, 1e3 * hc, 100 * signed, (plateau - hc) / l0, 1e3 * rms, rms / l0, steps, wall))
   V.record{ case = string.format("inclined_plane_%g", deg), resolution = n, dt = t / steps, error = err, wall_time_s = wall }
   V.check(string.format("plateau depth error at n = %d, %g deg", n, deg), err, bound_l0 / n)
+  local window = scc.param("window", 2.0)
+  local wsum, wcnt = 0, 0
+  for _, smp in ipairs(samples) do
+    if smp[1] > t - window + 1e-9 then wsum, wcnt = wsum + smp[2], wcnt + 1 end
+  end
+  local mean_window = wcnt > 0 and wsum / wcnt or 0 / 0
+  print(string.format("               mean speed over the last %.2f s (%d samples): %.2e m/s", window, wcnt, mean_window))
+  if scc.param("mean_max", 0) > 0 then
+    V.check(string.format("mean speed over the last %g s at n = %d, %g deg (m/s)", window, n, deg), mean_window, scc.param("mean_max", 0))
+  end
   if scc.param("require_rest", 1) ~= 0 then
     V.check(string.format("at rest by t_end at n = %d, %g deg (1: not)", n, deg), rest_since and 0 or 1, 0.5)
   end
