@@ -52,6 +52,8 @@ local bound_l0 = scc.param("bound", 1.0)
 local angles = scc.param_list("angles", "20,30,45")
 local resolutions = scc.param_list("resolutions", scc.param("n", "10"))
 local trace = scc.param("trace", 0) ~= 0  -- print the front at every sample (every `every` s)
+local window = scc.param("window", 2.0)  -- s: the printed mean speed averages the samples of the last window
+local mean_max = scc.param("mean_max", 0)  -- m/s: if > 0, that mean must be below it
 
 local function lubrication_x(h, alpha) -- distance behind the front at which the deposit is h deep
   return -(h + hc * math.log(1 - h / hc)) / math.tan(alpha)
@@ -145,15 +147,14 @@ for _, deg in ipairs(angles) do
     1e3 * plateau, 1e3 * hc, 100 * signed, (plateau - hc) / l0, 1e3 * rms, rms / l0, steps, wall))
   V.record{ case = string.format("inclined_plane_%g", deg), resolution = n, dt = t / steps, error = err, wall_time_s = wall }
   V.check(string.format("plateau depth error at n = %d, %g deg", n, deg), err, bound_l0 / n)
-  local window = scc.param("window", 2.0)
   local wsum, wcnt = 0, 0
   for _, smp in ipairs(samples) do
     if smp[1] > t - window + 1e-9 then wsum, wcnt = wsum + smp[2], wcnt + 1 end
   end
   local mean_window = wcnt > 0 and wsum / wcnt or 0 / 0
   print(string.format("               mean speed over the last %.2f s (%d samples): %.2e m/s", window, wcnt, mean_window))
-  if scc.param("mean_max", 0) > 0 then
-    V.check(string.format("mean speed over the last %g s at n = %d, %g deg (m/s)", window, n, deg), mean_window, scc.param("mean_max", 0))
+  if mean_max > 0 then
+    V.check(string.format("mean speed over the last %g s at n = %d, %g deg (m/s)", window, n, deg), mean_window, mean_max)
   end
   if scc.param("require_rest", 1) ~= 0 then
     V.check(string.format("at rest by t_end at n = %d, %g deg (1: not)", n, deg), rest_since and 0 or 1, 0.5)
