@@ -19,7 +19,7 @@
 -- at t_end within `plug_max` (5 %) of u_p. `yield_scale` (1) scales tau_y; 0 makes the fluid
 -- Newtonian (u_p the surface speed rho g sin(alpha) h^2 / (2 eta)), the viscous scheme alone.
 -- Options: n (10), angle (deg, 20), depth (h/h_c, 0.8), t_end (s, 2), every (s, 0.25),
--- projection (1: yield_projection on), yield_scale (1), mean_max, plug_max.
+-- dt_max (s, 2e-3), projection (1: yield_projection on), yield_scale (1), mean_max, plug_max.
 
 local scc = require "scc"
 local V = require "scc.validation"
@@ -47,7 +47,7 @@ V.header(string.format("Inclined layer: n = %d, alpha = %g deg, h = %.3g m = %.2
   n, deg, h, h / hc, tau_y, tostring(projection), t_end))
 local clock = V.clock()
 local scene = scc.scene{ dim = 2, spacing = l0, gravity = { gv * math.sin(alpha), -gv * math.cos(alpha) },
-                         periodic = { x = { 0, L } }, dt_max = 2e-3, courant = 0.2, threads = 1,
+                         periodic = { x = { 0, L } }, dt_max = scc.param("dt_max", 2e-3), courant = 0.2, threads = 1,
                          yield_projection = projection }
 local big = 100 * (L + h)
 local fw = g.formwork{
