@@ -106,6 +106,16 @@ add_test(NAME validation.inclined_plane
 set_tests_properties(validation.inclined_plane PROPERTIES LABELS validation
                      ENVIRONMENT "${SCC_LUA_ENV};SCC_VALIDATION_CSV=${CMAKE_CURRENT_BINARY_DIR}/validation_ctest.csv")
 
+# Bingham Poiseuille with the ALG2 yield step (yield_solver = "alg2", stages/yield_alg2.cpp,
+# docs/rheology.md "ALG2"): n = 20, the bounds of validation (c) (plug velocity 3 %, plug
+# half-width 10 %, profile L2 3 %); about 20 s of CPU.
+add_test(NAME validation.bingham_poiseuille_alg2
+         COMMAND sccflow ${PROJECT_SOURCE_DIR}/scripts/validation/bingham_poiseuille.lua --quiet --threads 1
+                 --set yield_solver=alg2
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(validation.bingham_poiseuille_alg2 PROPERTIES LABELS validation
+                     ENVIRONMENT "${SCC_LUA_ENV};SCC_VALIDATION_CSV=${CMAKE_CURRENT_BINARY_DIR}/validation_ctest.csv")
+
 # Benchmarks: built, never run by ctest (docs/benchmarks.md says how to run them).
 add_executable(bench_solver ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_solver.cpp)
 target_link_libraries(bench_solver PRIVATE scc::engine scc_build_flags)

@@ -2,6 +2,8 @@
 --
 --   sccflow scripts/validation/bingham_poiseuille.lua                 -- n = 20 across
 --   sccflow scripts/validation/bingham_poiseuille.lua --set n=40 --set yield_stress=0.5
+--   sccflow scripts/validation/bingham_poiseuille.lua --set yield_solver=alg2 [--set alg2_r=R --set alg2_iter=K]
+--     (the ALG2 yield step, docs/rheology.md "ALG2"; r in Pa s, 0: eta_p; K iterations per step)
 --
 -- Channel of height H = 2a = 0.02 m between no-slip walls, rho = 1000 kg/m^3, plastic viscosity
 -- eta = 1 Pa s, yield stress tau_y = 0.5 Pa (regularised: preyield viscosity 1000 eta), body
@@ -50,6 +52,8 @@ V.header(string.format("Bingham Poiseuille: H = %g m, eta = %g Pa s, tau_y = %g 
   H, eta, tau_y, f, n, t_end))
 local clock = V.clock()
 local scene, info = V.channel{ scc = scc, height = H, ny = n, body_force = { f, 0 }, dt_max = dt_max,
+  scene = { yield_solver = scc.param("yield_solver", "regularised"), alg2_penalty = scc.param("alg2_r", 0),
+            alg2_iterations = scc.param("alg2_iter", 10) },
   material = { name = "bingham", density = rho, model = "bingham", yield_stress = tau_y,
                plastic_viscosity = eta, preyield_viscosity = 1000 * eta } }
 local res = scene:run{ t_end = t_end, progress = false }

@@ -19,7 +19,8 @@
 -- at t_end within `plug_max` (5 %) of u_p. `yield_scale` (1) scales tau_y; 0 makes the fluid
 -- Newtonian (u_p the surface speed rho g sin(alpha) h^2 / (2 eta)), the viscous scheme alone.
 -- Options: n (10), angle (deg, 20), depth (h/h_c, 0.8), t_end (s, 2), every (s, 0.25),
--- dt_max (s, 2e-3), projection (1: yield_projection on), yield_scale (1), mean_max, plug_max.
+-- dt_max (s, 2e-3), projection (1: yield_projection on), yield_scale (1), mean_max, plug_max;
+-- yield_solver ("regularised" or "alg2", docs/rheology.md "ALG2"), alg2_r (Pa s), alg2_iter.
 
 local scc = require "scc"
 local V = require "scc.validation"
@@ -48,7 +49,8 @@ V.header(string.format("Inclined layer: n = %d, alpha = %g deg, h = %.3g m = %.2
 local clock = V.clock()
 local scene = scc.scene{ dim = 2, spacing = l0, gravity = { gv * math.sin(alpha), -gv * math.cos(alpha) },
                          periodic = { x = { 0, L } }, dt_max = scc.param("dt_max", 2e-3), courant = 0.2, threads = 1,
-                         yield_projection = projection }
+                         yield_projection = projection, yield_solver = scc.param("yield_solver", "regularised"),
+                         alg2_penalty = scc.param("alg2_r", 0), alg2_iterations = scc.param("alg2_iter", 10) }
 local big = 100 * (L + h)
 local fw = g.formwork{
   cavity = { g.box{ min = { 0, 0 }, max = { L, 4 * h } } },

@@ -14,6 +14,8 @@
 --   x_f - x = -(h + h_c ln(1 - h / h_c)) / tan(alpha).
 -- tau_y is chosen from alpha so that h_c (0.05 m) is the same at every angle, n = h_c / l0 particles deep.
 --
+-- `--set yield_solver=alg2 --set projection=0 [--set alg2_r=R --set alg2_iter=K]`: the ALG2 yield step
+-- (docs/rheology.md "ALG2") in place of the regularised law.
 -- With `projection` (default 1) the scene has yield_projection on: connected unyielded fluid moves
 -- rigidly and sticks where it touches the plane (engine/src/stages/plugs.cpp); 0 runs the
 -- regularised law alone (which creeps: docs/rheology.md, issue 10).
@@ -79,7 +81,8 @@ for _, deg in ipairs(angles) do
   local clock = V.clock()
   local scene = scc.scene{ dim = 2, spacing = l0, gravity = { gv * math.sin(alpha), -gv * math.cos(alpha) },
                            dt_max = dt_max, courant = 0.2, threads = 1,
-                           yield_projection = projection }
+                           yield_projection = projection, yield_solver = scc.param("yield_solver", "regularised"),
+                           alg2_penalty = scc.param("alg2_r", 0), alg2_iterations = scc.param("alg2_iter", 10) }
   local tank = g.open_box{ min = { 0, 0 }, max = { length, 5 * hc } }
   scene:walls(tank, { name = "plane", slip = "no_slip" })
   local m = scene:material{ name = "bingham", density = rho, model = "bingham", yield_stress = tau_y,

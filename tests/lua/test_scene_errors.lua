@@ -122,3 +122,14 @@ scc.test("errors inside Lua callbacks come back with their own position", functi
     fails(function() scene:material{ name = "late" } end, "scene:material: material: the scene has already started running")
   end
 end)
+
+scc.test("yield_solver = alg2 takes Bingham fluid with a yield stress only", function()
+  local g = scc.geometry
+  local s = scc.scene{ dim = 2, spacing = 0.01, yield_solver = "alg2" }
+  local box = g.open_box{ min = { 0, 0 }, max = { 0.1, 0.1 } }
+  s:walls(box, { name = "tank" })
+  local m = s:material{ name = "thin", density = 1000, viscosity = 1 }
+  s:fill(g.box{ min = { 0, 0 }, max = { 0.05, 0.05 } }, m, { formwork = box })
+  fails(function() s:step() end, "yield_solver = \"alg2\" takes Bingham materials with yield_stress > 0 only; material 'thin' is not one")
+  fails(function() scc.scene{ alg2_penalty = -1 } end, "scc.scene: alg2_penalty: expected >= 0, got -1")
+end)

@@ -323,7 +323,8 @@ void Scene::Impl::read_checkpoint(const std::string& path) {
     if (f.role == FieldRole::scratch) return;
     // Fields added after version 2 was fixed (yield_projection's): absent from older files, they
     // start from their initial values.
-    if ((f.name == "predictor_shear_rate" || f.name == "plug" || f.name == "rest_anchor") &&
+    if ((f.name == "predictor_shear_rate" || f.name == "plug" || f.name == "rest_anchor" ||
+         f.name == "yield_multiplier_d" || f.name == "yield_multiplier_s") &&
         !io::h5::has_link(pg.get(), std::string(f.name))) {
       using T = typename std::decay_t<decltype(a)>::value_type;
       a.assign(n, f.name == "plug" ? T(-1) : T(0));

@@ -295,11 +295,32 @@ void Scene::initialize() {
       s.plug_material[k] = 1;
       s.any_plugs = true;
     }
+  s.alg2_material.assign(s.materials.size(), 0);
+  s.any_alg2 = false;
+  for (std::size_t k = 0; k < s.materials.size(); ++k)
+    if (const auto* b = std::get_if<rheology::Bingham>(&s.materials[k].law); b && d.yield_solver == "alg2" && b->yield_stress > 0) {
+      s.alg2_material[k] = 1;
+      s.any_alg2 = true;
+      s.plug_material[k] = 0;
+    }
   for (const auto& w : s.walls) {
     s.any_murata |= w.def.slip == WallSlip::murata;
     s.any_motion |= bool(w.motion);
   }
   s.init_bars();
+  if (d.yield_solver == "alg2") {
+    // The prototype's reach (docs/rheology.md, "ALG2"): one fluid, Bingham with a yield stress,
+    // no rigid clusters, bars or Murata walls (their terms are in the assembled viscous step only).
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.kind[i] == ParticleKind::fluid && !s.alg2_material[p.material[i]])
+        throw ConfigError("scene: yield_solver = \"alg2\" takes Bingham materials with yield_stress > 0 only; material '" +
+                          s.materials[p.material[i]].name + "' is not one");
+    if (!s.bodies.empty()) throw ConfigError("scene: yield_solver = \"alg2\" does not take rigid clusters (CA particles) yet");
+    if (s.any_murata) throw ConfigError("scene: yield_solver = \"alg2\" does not take Murata slip walls yet");
+    if (!s.bar_kernels.empty()) throw ConfigError("scene: yield_solver = \"alg2\" does not take bar walls yet");
+    s.any_plugs = false;
+    for (auto m : s.plug_material) s.any_plugs |= m != 0;
+  }
   // Initial viscosity: the law at rest (a Newtonian scene never updates it again).
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.kind[i] == ParticleKind::fluid) {

@@ -331,6 +331,16 @@ struct Scene::Impl : State {
   void project_plugs(double dt);
   double restraint_stress(std::size_t i, double dt);  // Eq. 17 term; advances restraint_strain
   int solve_viscosity(double dt, StepReport& rep);
+  void compute_predictor();  // grad_old: the pressure predictor's grad p^n (stages/viscosity.cpp)
+  // ALG2 (stages/yield_alg2.cpp): which materials it serves, and per particle the multiplier
+  // (Pa), the relaxed strain rate gamma (1/s), M^-1 of the corrected gradient and a work tensor.
+  std::vector<std::uint8_t> alg2_material;
+  bool any_alg2 = false;
+  std::vector<Mat3> alg2_lambda, alg2_gamma, alg2_minv, alg2_work;
+  // eps(u) (deviatoric, corrected gradient) at fluid particle i, its M^-1 in minv; walls_move =
+  // false: the walls at rest (the linear part of the u-step's operator).
+  Mat3 strain_tensor_of(std::size_t i, const std::vector<Vec3>& vel, Mat3* minv, bool walls_move = true) const;
+  void yield_alg2(double dt, StepReport& rep);
   // The rheology stage and the viscous solve, with the scene's viscosity_rate and Picard passes
   // (sim/step.cpp); the iterations of all solves go into rep.
   void rheology_and_viscosity(double dt, StepReport& rep);

@@ -1,6 +1,6 @@
 // One I-MPS time step as a pipeline of stages (docs/method.md, "One step"), run as a
 // transaction:
-//   walls -> neighbours -> rheology -> implicit viscosity -> prediction -> collision guard ->
+//   walls -> neighbours -> rheology -> implicit viscosity (or the ALG2 yield step) -> prediction -> collision guard ->
 //   [yield test] -> number density and free surface -> implicit PPE -> correction -> guards ->
 //   [plugs] -> rigid bodies ->
 //   shear strain -> checks.
@@ -131,6 +131,10 @@ void Scene::Impl::rheology_and_viscosity(double dt, StepReport& rep) {
   }
   p.velocity_old = p.velocity;
   rep.t_rheology = omp_get_wtime() - t0;
+  if (any_alg2) {
+    yield_alg2(dt, rep);
+    return;
+  }
   const int passes = need_rheology ? def.viscosity_passes : 1;
   const bool loose = passes > 1 && viscosity_solver_pass != nullptr;
   viscous_warm_start = false;

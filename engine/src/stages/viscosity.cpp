@@ -18,6 +18,35 @@ namespace scc {
 using mps::weight;
 using stages::is_boundary;
 
+// Pressure predictor grad p^n at r^n for every fluid particle (empty without incremental_pressure);
+// the viscous step and the ALG2 yield step put -(dt/rho) of it into u*.
+void Scene::Impl::compute_predictor() {
+  const long n = static_cast<long>(p.size());
+  const Vec3 accel = def.gravity + def.body_force;
+  // Pressure predictor: u* carries -(dt/rho) grad p^n, so that a resting, very viscous fluid is
+  // held by its pressure and not by viscous stresses at the walls (the splitting error of the plain
+  // scheme grows with dt eta / (rho L^2), docs/method.md). The PPE stays memoryless (it sees the
+  // velocity without this gradient), so p^n is fed back only through the viscous solve; to keep
+  // that loop from amplifying local pressure noise (seen at the L-box gate corner) the predictor
+  // takes the compressive part max(p, 0), the repulsive p_hat_min gradient, and at most
+  // predictor_limit (2) rho |g + f| of it (hydrostatic support needs rho |g + f|).
+  grad_old.clear();
+  if (def.incremental_pressure) {
+    grad_old.assign(n, Vec3::Zero());
+    std::vector<double>& p_pos = predictor_pressure;
+    p_pos.resize(n);
+    for (long i = 0; i < n; ++i) p_pos[i] = std::max(p.pressure[i], 0.0);
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < n; ++i) {
+      if (p.kind[i] != ParticleKind::fluid) continue;
+      Vec3 g = pressure_gradient(i, p.position, p_pos, p.body[i] < 0);
+      const double cap = def.predictor_limit * p.density[i] * accel.norm();
+      if (g.norm() > cap) g *= cap > 0 ? cap / g.norm() : 0.0;  // no body force: no predictor
+      grad_old[i] = g;
+    }
+  }
+}
+
 // (rho_i/dt)(u*_i - u_i) - [div(eta grad u*)]_i = rho_i (g + f) + slip forces; one matrix, three
 // right-hand sides. Pair viscosity by the two-phase rule (harmonic mean between free particles);
 // boundary neighbours of no-slip walls carry the wall velocity into the right-hand side (not
@@ -52,28 +81,7 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
     }
   }
 
-  // Pressure predictor: u* carries -(dt/rho) grad p^n, so that a resting, very viscous fluid is
-  // held by its pressure and not by viscous stresses at the walls (the splitting error of the plain
-  // scheme grows with dt eta / (rho L^2), docs/method.md). The PPE stays memoryless (it sees the
-  // velocity without this gradient), so p^n is fed back only through the viscous solve; to keep
-  // that loop from amplifying local pressure noise (seen at the L-box gate corner) the predictor
-  // takes the compressive part max(p, 0), the repulsive p_hat_min gradient, and at most
-  // predictor_limit (2) rho |g + f| of it (hydrostatic support needs rho |g + f|).
-  grad_old.clear();
-  if (def.incremental_pressure) {
-    grad_old.assign(n, Vec3::Zero());
-    std::vector<double>& p_pos = predictor_pressure;
-    p_pos.resize(n);
-    for (std::size_t i = 0; i < n; ++i) p_pos[i] = std::max(p.pressure[i], 0.0);
-#pragma omp parallel for schedule(static)
-    for (long r = 0; r < m; ++r) {
-      const auto i = rows[r];
-      Vec3 g = pressure_gradient(i, p.position, p_pos, p.body[i] < 0);
-      const double cap = def.predictor_limit * p.density[i] * accel.norm();
-      if (g.norm() > cap) g *= cap > 0 ? cap / g.norm() : 0.0;  // no body force: no predictor
-      grad_old[i] = g;
-    }
-  }
+  compute_predictor();
 
   // The viscosity of each row's no-slip wall and bar terms. A free particle: its own. An EP of a
   // rigid cluster: the kernel-weighted mean of its mortar neighbours' (free fluid particles), since

@@ -81,6 +81,10 @@ struct FieldInfo {
     "yield_projection: gamma_dot of the viscous predictor u* (last step), which the law of a plug material reads") \
   X(Vec3, rest_anchor, Vec3::Zero(), "m", derived, never, plain,                                                  \
     "run stop = \"still\": the position at the start of the rest window in progress (the run's, not the step's)") \
+  X(Vec3, yield_multiplier_d, Vec3::Zero(), "Pa", state, never, plain,                                          \
+    "yield_solver = alg2: the multiplier lambda (the yield part of the deviatoric stress), xx, yy, zz; |lambda| ~ tau_y") \
+  X(Vec3, yield_multiplier_s, Vec3::Zero(), "Pa", state, never, plain,                                          \
+    "yield_solver = alg2: the multiplier lambda, xy, yz, zx")                                                     \
   X(Vec3, velocity_old, Vec3::Zero(), "m/s", state, never, plain,                                                  \
     "u^(n-1), the velocity at the start of the last step (viscosity_rate = extrapolated); a new particle: its velocity") \
   X(std::int32_t, plug, -1, "-", derived, never, one_based,                                                        \

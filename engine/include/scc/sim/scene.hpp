@@ -84,6 +84,10 @@ namespace scc {
     "moves rigidly, at rest where it touches a fixed no-slip wall (docs/rheology.md, issue 10)")                \
   X(std::string, plug_rate, "predictor", "-", one_of("predictor|velocity"),                                        \
     "yield_projection: the shear rate the law of a yield-stress material reads: of the last viscous predictor u* or of the velocity u^n") \
+  X(std::string, yield_solver, "regularised", "-", one_of("regularised|alg2"),                                  \
+    "Bingham materials: the bi-viscosity law (regularised) or the augmented-Lagrangian yield step ALG2 (docs/rheology.md)") \
+  X(double, alg2_penalty, 0.0, "Pa s", at_least(0), "ALG2: the augmentation r; 0: the plastic viscosity")         \
+  X(int, alg2_iterations, 10, "-", closed(1, 500), "ALG2: iterations (viscous solve, local projection, multiplier) per step") \
   X(std::string, viscosity_rate, "lagged", "-", one_of("lagged|extrapolated"),                                      \
     "shear rate of the rheology stage: of u^n (lagged) or of u^n + (dt/dt_prev)(u^n - u^(n-1)) (docs/method.md, \"Viscosity at the new velocity\")") \
   X(int, viscosity_passes, 1, "-", closed(1, 50),                                                                   \
@@ -177,6 +181,7 @@ struct StepReport {
   double dt = 0;          // s, of the step
   int viscosity_iterations = 0;
   double viscosity_residual = 0;
+  double alg2_change = 0;  // Pa: ALG2, largest multiplier change of the last iteration
   int pressure_iterations = 0;
   double pressure_residual = 0;
   int collisions = 0;     // pairs pushed apart by the collision guard + particles put back off a wall surface
