@@ -53,7 +53,8 @@ V.header(string.format("Bingham Poiseuille: H = %g m, eta = %g Pa s, tau_y = %g 
 local clock = V.clock()
 local scene, info = V.channel{ scc = scc, height = H, ny = n, body_force = { f, 0 }, dt_max = dt_max,
   scene = { yield_solver = scc.param("yield_solver", "regularised"), alg2_penalty = scc.param("alg2_r", 0),
-            alg2_iterations = scc.param("alg2_iter", 10) },
+            alg2_iterations = scc.param("alg2_iter", 10),
+            alg2_stabilisation = scc.param("alg2_theta", 1), alg2_multiplier_projection = scc.param("alg2_proj", false) },
   material = { name = "bingham", density = rho, model = "bingham", yield_stress = tau_y,
                plastic_viscosity = eta, preyield_viscosity = 1000 * eta } }
 local res = scene:run{ t_end = t_end, progress = false }

@@ -20,7 +20,9 @@
 -- Newtonian (u_p the surface speed rho g sin(alpha) h^2 / (2 eta)), the viscous scheme alone.
 -- Options: n (10), angle (deg, 20), depth (h/h_c, 0.8), t_end (s, 2), every (s, 0.25),
 -- dt_max (s, 2e-3), projection (1: yield_projection on), yield_scale (1), mean_max, plug_max;
--- yield_solver ("regularised" or "alg2", docs/rheology.md "ALG2"), alg2_r (Pa s), alg2_iter.
+-- yield_solver ("regularised" or "alg2", docs/rheology.md "ALG2"), alg2_r (Pa s), alg2_iter,
+-- alg2_theta (alg2_stabilisation), alg2_proj (alg2_multiplier_projection, 0/1); nx (20, particles
+-- along the period); rows, rows_from (the per-row print below); normal_gravity (1).
 
 local scc = require "scc"
 local V = require "scc.validation"
@@ -37,9 +39,10 @@ local mean_max = scc.param("mean_max", 1e-4)
 local l0 = hc / n
 local ny = math.max(1, math.floor(depth * n + 0.5))
 local h = ny * l0
-local nx = 20
+local nx = scc.param("nx", 20)  -- particles along the period
 local L = nx * l0
 local alpha = math.rad(deg)
+local normal_gravity = scc.param("normal_gravity", 1)  -- a diagnostic: scales gravity's normal component (0: no hydrostatic load)
 local yield_scale = scc.param("yield_scale", 1)  -- tau_y in units of rho g sin(alpha) h_c; 0: Newtonian
 local tau_y = yield_scale * rho * gv * math.sin(alpha) * hc
 local hy = yield_scale * hc  -- the depth a yield stress holds (h_c with yield_scale = 1)
@@ -47,10 +50,11 @@ local hy = yield_scale * hc  -- the depth a yield stress holds (h_c with yield_s
 V.header(string.format("Inclined layer: n = %d, alpha = %g deg, h = %.3g m = %.2f h_c, tau_y = %.4g Pa, yield_projection %s, t_end %g s",
   n, deg, h, h / hc, tau_y, tostring(projection), t_end))
 local clock = V.clock()
-local scene = scc.scene{ dim = 2, spacing = l0, gravity = { gv * math.sin(alpha), -gv * math.cos(alpha) },
+local scene = scc.scene{ dim = 2, spacing = l0, gravity = { gv * math.sin(alpha), -normal_gravity * gv * math.cos(alpha) },
                          periodic = { x = { 0, L } }, dt_max = scc.param("dt_max", 2e-3), courant = 0.2, threads = 1,
                          yield_projection = projection, yield_solver = scc.param("yield_solver", "regularised"),
-                         alg2_penalty = scc.param("alg2_r", 0), alg2_iterations = scc.param("alg2_iter", 10) }
+                         alg2_penalty = scc.param("alg2_r", 0), alg2_iterations = scc.param("alg2_iter", 10),
+            alg2_stabilisation = scc.param("alg2_theta", 1), alg2_multiplier_projection = scc.param("alg2_proj", false) }
 local big = 100 * (L + h)
 local fw = g.formwork{
   cavity = { g.box{ min = { 0, 0 }, max = { L, 4 * h } } },
@@ -63,6 +67,30 @@ local m = yield_scale > 0
     or scene:material{ name = "newtonian", density = rho, viscosity = eta }
 local count = scene:fill(g.box{ min = { 0, 0 }, max = { L, h } }, m, { formwork = fw })
 if count ~= nx * ny then error(string.format("inclined_layer: expected %d fluid particles, got %d", nx * ny, count)) end
+
+-- `--set rows=1`: at every sample from `rows_from` s on, per particle row (floor(y / l0)) the
+-- count, the y range, the mean downslope velocity, the rms of the normal velocity and, with ALG2,
+-- the mean shear component of the multiplier (lambda_xy, Pa; the plug's stress, tau_y where yielded).
+local rows, rows_from = scc.param("rows", 0) ~= 0, scc.param("rows_from", 0)
+local function print_rows()
+  local pos, vx, vy = scene:field("position", "fluid"), scene:field("vx", "fluid"), scene:field("vy", "fluid")
+  local lam = scene:field("yield_multiplier_s", "fluid")
+  local acc = {}
+  for i = 1, #pos do
+    local k = math.floor(pos[i][2] / l0)
+    local a = acc[k] or { n = 0, u = 0, v2 = 0, l = 0, lo = math.huge, hi = -math.huge }
+    acc[k] = a
+    a.n, a.u, a.v2, a.l = a.n + 1, a.u + vx[i], a.v2 + vy[i] ^ 2, a.l + lam[i][1]
+    a.lo, a.hi = math.min(a.lo, pos[i][2]), math.max(a.hi, pos[i][2])
+  end
+  for k = -1, 2 * ny do
+    local a = acc[k]
+    if a then
+      print(string.format("      row %2d: %3d particles, y %.2f-%.2f mm, u %.4e m/s, v rms %.2e m/s, lambda_xy %.2f Pa",
+        k, a.n, 1e3 * a.lo, 1e3 * a.hi, a.u / a.n, math.sqrt(a.v2 / a.n), a.l / a.n))
+    end
+  end
+end
 
 local t, steps, drift, mean_u, max_u = 0, 0, 0, 0, 0
 while t < t_end - 1e-9 do
@@ -79,6 +107,7 @@ while t < t_end - 1e-9 do
   mean_u = sum / #v
   drift = drift + (t - t0) * sx / #v
   print(string.format("    t %5.2f s  mean speed %.3e m/s  max %.3e m/s", t, mean_u, max_u))
+  if rows and t >= rows_from - 1e-9 then print_rows() end
 end
 if h > hy then
   -- Flowing layer (h > yield_scale h_c): steady open-channel flow. The stress rho g sin(alpha) (h - y)

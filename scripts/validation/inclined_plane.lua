@@ -82,7 +82,8 @@ for _, deg in ipairs(angles) do
   local scene = scc.scene{ dim = 2, spacing = l0, gravity = { gv * math.sin(alpha), -gv * math.cos(alpha) },
                            dt_max = dt_max, courant = 0.2, threads = 1,
                            yield_projection = projection, yield_solver = scc.param("yield_solver", "regularised"),
-                           alg2_penalty = scc.param("alg2_r", 0), alg2_iterations = scc.param("alg2_iter", 10) }
+                           alg2_penalty = scc.param("alg2_r", 0), alg2_iterations = scc.param("alg2_iter", 10),
+            alg2_stabilisation = scc.param("alg2_theta", 1), alg2_multiplier_projection = scc.param("alg2_proj", false) }
   local tank = g.open_box{ min = { 0, 0 }, max = { length, 5 * hc } }
   scene:walls(tank, { name = "plane", slip = "no_slip" })
   local m = scene:material{ name = "bingham", density = rho, model = "bingham", yield_stress = tau_y,

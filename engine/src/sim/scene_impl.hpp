@@ -324,6 +324,11 @@ struct Scene::Impl : State {
   // corrected gradient; no-slip walls mirrored with their own velocity); if sw is given, also the
   // MPS weights and weighted clamped pressures of the fluid neighbours (the normal stress).
   double shear_rate_of(std::size_t i, const std::vector<Vec3>& vel, double* sw = nullptr, double* swp = nullptr) const;
+  // The corrected velocity gradient G = grad u of `vel` at fluid particle i that shear_rate_of
+  // reads (the plain MPS gradient where the neighbourhood is degenerate), with the M^-1 it used
+  // (the identity there) in minv; walls_move = false: no-slip walls taken at rest; sw, swp as above.
+  Mat3 velocity_gradient_of(std::size_t i, const std::vector<Vec3>& vel, bool walls_move, Mat3* minv = nullptr,
+                            double* sw = nullptr, double* swp = nullptr) const;
   // Plugs (stages/plugs.cpp; yield_projection): after the viscous step, marks in `plug` (-2) the
   // fluid whose law is on its pre-yield branch at the shear rate of u*; after the guards, moves
   // each connected set of them rigidly (at rest where it touches a fixed no-slip wall).
@@ -337,9 +342,6 @@ struct Scene::Impl : State {
   std::vector<std::uint8_t> alg2_material;
   bool any_alg2 = false;
   std::vector<Mat3> alg2_lambda, alg2_gamma, alg2_minv, alg2_work;
-  // eps(u) (deviatoric, corrected gradient) at fluid particle i, its M^-1 in minv; walls_move =
-  // false: the walls at rest (the linear part of the u-step's operator).
-  Mat3 strain_tensor_of(std::size_t i, const std::vector<Vec3>& vel, Mat3* minv, bool walls_move = true) const;
   void yield_alg2(double dt, StepReport& rep);
   // The rheology stage and the viscous solve, with the scene's viscosity_rate and Picard passes
   // (sim/step.cpp); the iterations of all solves go into rep.

@@ -16,10 +16,11 @@ namespace scc {
 using mps::weight;
 using stages::is_boundary;
 
-double Scene::Impl::shear_rate_of(std::size_t i, const std::vector<Vec3>& vel, double* sw, double* swp) const {
+Mat3 Scene::Impl::velocity_gradient_of(std::size_t i, const std::vector<Vec3>& vel, bool walls_move, Mat3* minv,
+                                       double* sw, double* swp) const {
   const double re = def.re_density * def.spacing;
   Mat3 S = Mat3::Zero();
-  mps::MomentMatrix M;
+  mps::MomentMatrix m;
   for (auto j : nbr.near(i)) {
     if (is_boundary(p.kind[j]) && walls[p.wall[j]].def.slip != WallSlip::no_slip) continue;
     const Vec3 r = domain.delta(p.position[i], p.position[j]);
@@ -28,17 +29,28 @@ double Scene::Impl::shear_rate_of(std::size_t i, const std::vector<Vec3>& vel, d
     const double w = weight(std::sqrt(d2), re);
     if (w == 0) continue;
     // A wall particle carries its own velocity (vel is a fluid field: u* has none for walls).
-    const Vec3 du = p.kind[j] == ParticleKind::fluid ? Vec3(vel[j] - vel[i])
-                                                     : Vec3(noslip_beta(i, j, r) * (p.velocity[j] - vel[i]));
+    const Vec3 du = p.kind[j] == ParticleKind::fluid
+                        ? Vec3(vel[j] - vel[i])
+                        : Vec3(noslip_beta(i, j, r) * ((walls_move ? p.velocity[j] : Vec3::Zero()) - vel[i]));
     S += (w / d2) * du * r.transpose();
-    M.add(r, w / d2);
+    m.add(r, w / d2);
     if (sw && p.kind[j] == ParticleKind::fluid) {
       *sw += w;
       *swp += w * std::max(p.pressure[j], 0.0);
     }
   }
-  // Corrective matrix where the neighbourhood is not degenerate; plain MPS gradient otherwise.
-  const Mat3 G = mps::corrected_velocity_gradient(S, M, lc.n0_density, def.dim, mps::well_spread_strain);
+  // Corrective matrix where the neighbourhood is not degenerate; plain MPS gradient otherwise
+  // (the arithmetic of mps::corrected_velocity_gradient).
+  const Mat3 M = m.normalised(lc.n0_density, def.dim);
+  const bool corrected = std::abs(M.determinant()) > mps::well_spread_strain;
+  const Mat3 Mi = corrected ? Mat3(M.inverse()) : Mat3::Identity();
+  if (minv) *minv = Mi;
+  const Mat3 Sn = (def.dim / lc.n0_density) * S;
+  return corrected ? Mat3(Sn * Mi) : Sn;
+}
+
+double Scene::Impl::shear_rate_of(std::size_t i, const std::vector<Vec3>& vel, double* sw, double* swp) const {
+  const Mat3 G = velocity_gradient_of(i, vel, true, nullptr, sw, swp);
   const Mat3 D = 0.5 * (G + G.transpose());
   return std::sqrt(2.0 * D.cwiseProduct(D).sum());
 }

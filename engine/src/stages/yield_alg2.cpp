@@ -14,8 +14,12 @@
 // eps is the rheology stage's corrected gradient (stages/rheology_stage.cpp), div its negative
 // adjoint: <div T, v> = -sum_k V T_k : grad_h v_k, which for P_k = T_k M_k^-1 reads
 //   (div T)_i = d/n0 sum_j w_ij/|r_ij|^2 (P_i + P_j) r_ij     (wall particle j: beta_ij P_i),
-// exact for a linear T inside the fluid and traction-free at the free surface.
+// exact for a linear T inside the fluid and traction-free at the free surface. Stabilisation
+// (alg2_stabilisation = theta): (A1) also carries s J u, s = theta r, a jump term that the
+// gradient's odd-even null space cannot escape and that vanishes for linear u (docs/rheology.md
+// "Session 21"; it is part of the fixed point, consistent to O(l0) for smooth u).
 #include <cmath>
+#include <functional>
 
 #include "scc/core/error.hpp"
 #include "scc/mps/kernel.hpp"
@@ -55,7 +59,7 @@ void pack_symmetric(const Mat3& a, Vec3& d, Vec3& s) {
   s = Vec3(0.5 * (a(0, 1) + a(1, 0)), 0.5 * (a(1, 2) + a(2, 1)), 0.5 * (a(0, 2) + a(2, 0)));
 }
 // The step's pair coefficients (positions do not move during the step): for each fluid row the
-// strain pairs of strain_tensor_of, eps_i = dev(G + G^T), G = sum_k du_k a_k^T with
+// strain pairs of velocity_gradient_of (stages/rheology_stage.cpp), eps_i = dev(G + G^T), G = sum_k du_k a_k^T with
 // du_k = u_j - u_i (fluid j) or c_k (u_w - u_i) (wall j, c_k = beta), a_k = d/n0 w/r^2 M_i^-1 r_ij;
 // b_k = d/n0 w/r^2 M_j^-1 r_ij for a fluid j, so that (div T)_i = T_i A_i + sum_k T_j b_k with
 // A_i = sum_k c_k a_k (the negative adjoint of eps); and the Laplacian pairs of the viscous step
@@ -63,47 +67,18 @@ void pack_symmetric(const Mat3& a, Vec3& d, Vec3& s) {
 struct Stencil {
   std::vector<std::size_t> off, loff;
   std::vector<std::int32_t> j, lj;
-  std::vector<Vec3> a, b, A;
+  std::vector<Vec3> a, b, A, lr;
   std::vector<double> c, lc;
   std::vector<std::uint8_t> wall, lwall;
 };
 }  // namespace
 
-// eps(u) (deviatoric) at fluid particle i, on the neighbour set of shear_rate_of; minv: the
-// M^-1 that the gradient used (the identity where the neighbourhood is degenerate).
-Mat3 Scene::Impl::strain_tensor_of(std::size_t i, const std::vector<Vec3>& vel, Mat3* minv, bool walls_move) const {
-  const double re = def.re_density * def.spacing;
-  Mat3 S = Mat3::Zero();
-  mps::MomentMatrix m;
-  for (auto j : nbr.near(i)) {
-    if (is_boundary(p.kind[j]) && walls[p.wall[j]].def.slip != WallSlip::no_slip) continue;
-    const Vec3 r = domain.delta(p.position[i], p.position[j]);
-    if (is_boundary(p.kind[j]) && occluded(i, j, r)) continue;
-    const double d2 = r.squaredNorm();
-    const double w = weight(std::sqrt(d2), re);
-    if (w == 0) continue;
-    const Vec3 du = p.kind[j] == ParticleKind::fluid ? Vec3(vel[j] - vel[i])
-                                                     : Vec3(noslip_beta(i, j, r) * ((walls_move ? p.velocity[j] : Vec3::Zero()) - vel[i]));
-    S += (w / d2) * du * r.transpose();
-    m.add(r, w / d2);
-  }
-  const Mat3 M = m.normalised(lc.n0_density, def.dim);
-  const bool corrected = std::abs(M.determinant()) > mps::well_spread_strain;
-  const Mat3 Mi = corrected ? Mat3(M.inverse()) : Mat3::Identity();
-  if (minv) *minv = Mi;
-  const Mat3 G = (def.dim / lc.n0_density) * S * Mi;
-  Mat3 e = G + G.transpose();
-  if (def.dim == 2) {
-    e.row(2).setZero();
-    e.col(2).setZero();
-  }
-  return deviator(e, def.dim);
-}
-
 // The u-step (A1) as a matrix-free conjugate-gradient solve of the exact operator
-//   (rho/dt) u - eta_p Lap u - r div eps(u) = rho (u^n/dt + g + f) - grad p^n + div(lambda - r gamma),
-// symmetric positive definite (div is eps's negative adjoint), Jacobi-preconditioned; the walls'
-// velocities enter through F(0).
+//   (rho/dt) u - eta_p Lap u - r div eps(u) + s J u = rho (u^n/dt + g + f) - grad p^n + div(lambda - r gamma),
+// symmetric positive definite (div is eps's negative adjoint, J positive semidefinite: the
+// stabilisation below), Jacobi-preconditioned; the walls' velocities enter through F(0). With
+// alg2_multiplier_projection the multiplier is first replaced by its least-squares part in the
+// range of eps (one more CG solve).
 void Scene::Impl::yield_alg2(double dt, StepReport& rep) {
   const long n = static_cast<long>(p.size());
   alg2_lambda.resize(n);
@@ -120,11 +95,11 @@ void Scene::Impl::yield_alg2(double dt, StepReport& rep) {
     eta_of[i] = b.plastic_viscosity;
     p.viscosity[i] = b.plastic_viscosity;
   }
-  // The multiplier from its state fields; gamma from (A2) at u^n; M^-1 at this step's positions.
+  // The multiplier from its state fields; M^-1 at this step's positions.
   for (long i = 0; i < n; ++i) {
     if (r_of[i] == 0) continue;
     alg2_lambda[i] = unpack_symmetric(p.yield_multiplier_d[i], p.yield_multiplier_s[i]);
-    alg2_gamma[i] = relaxed_strain(alg2_lambda[i] + r_of[i] * strain_tensor_of(i, p.velocity, &alg2_minv[i]), ty_of[i], r_of[i]);
+    velocity_gradient_of(i, p.velocity, true, &alg2_minv[i]);
   }
   Stencil st;
   {
@@ -163,6 +138,7 @@ void Scene::Impl::yield_alg2(double dt, StepReport& rep) {
                         !occluded(i, j, r)))
           continue;
         st.lj.push_back(static_cast<std::int32_t>(j));
+        st.lr.push_back(r);
         st.lc.push_back(cl * w * (fluid ? 1.0 : noslip_beta(i, j, r)));
         st.lwall.push_back(!fluid);
       }
@@ -171,13 +147,18 @@ void Scene::Impl::yield_alg2(double dt, StepReport& rep) {
     st.loff[n] = st.lj.size();
   }
   const int dim = def.dim;
-  auto strain = [&](long i, const std::vector<Vec3>& u, bool walls_move) {
+  // The corrected velocity gradient G_i (the strain's, before symmetrising).
+  auto gradient = [&](long i, const std::vector<Vec3>& u, bool walls_move) {
     Mat3 G = Mat3::Zero();
     for (std::size_t k = st.off[i]; k < st.off[i + 1]; ++k) {
       const auto j = st.j[k];
       const Vec3 du = st.wall[k] ? Vec3(st.c[k] * ((walls_move ? p.velocity[j] : Vec3::Zero()) - u[i])) : Vec3(u[j] - u[i]);
       G += du * st.a[k].transpose();
     }
+    return G;
+  };
+  auto strain = [&](long i, const std::vector<Vec3>& u, bool walls_move) {
+    const Mat3 G = gradient(i, u, walls_move);
     Mat3 e = G + G.transpose();
     if (dim == 2) {
       e.row(2).setZero();
@@ -201,18 +182,53 @@ void Scene::Impl::yield_alg2(double dt, StepReport& rep) {
     }
     return l;
   };
+  // The stabilisation s J u: J is the Hessian of E(u) = 1/2 sum_pairs s_ij w_ij |d_ij|^2 over the
+  // Laplacian's fluid pairs, d_ij = u_j - u_i - (G_i + G_j) r_ij / 2, which vanishes for a linear u
+  // (a rigid plug) and is O(l0^3) for a smooth one, but sees the odd-even modes that the corrected
+  // gradient, and so eps, cannot (G = 0 there, d_ij = u_j - u_i). Symmetric positive semidefinite:
+  //   (J u)_i = -sum_j s_ij w_ij d_ij - (div Q)_i,  Q_i = -1/2 sum_j s_ij w_ij d_ij r_ij^T,
+  // div the adjoint of the gradient above; s_ij = (s_i + s_j)/2, s_i = alg2_stabilisation r_i.
+  std::vector<double> s_of(n, 0.0);
+  const bool stabilised = def.alg2_stabilisation > 0;
+  for (long i = 0; i < n; ++i)
+    if (r_of[i] > 0) s_of[i] = def.alg2_stabilisation * r_of[i];
+  std::vector<Mat3> grad_u(stabilised ? n : 0), jump_q(stabilised ? n : 0);
+  std::vector<Vec3> jump_direct(stabilised ? n : 0);
+  auto jump_pairs = [&](const std::vector<Vec3>& u) {
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < n; ++i) {
+      jump_q[i].setZero();
+      jump_direct[i].setZero();
+      if (r_of[i] == 0) continue;
+      for (std::size_t k = st.loff[i]; k < st.loff[i + 1]; ++k) {
+        if (st.lwall[k]) continue;
+        const auto j = st.lj[k];
+        if (r_of[j] == 0) continue;
+        const Vec3& rij = st.lr[k];
+        const Vec3 dij = u[j] - u[i] - 0.5 * (grad_u[i] + grad_u[j]) * rij;
+        const Vec3 f = 0.5 * (s_of[i] + s_of[j]) * st.lc[k] * dij;
+        jump_direct[i] -= f;
+        jump_q[i] -= 0.5 * f * rij.transpose();
+      }
+    }
+  };
   compute_predictor();
   const Vec3 accel = def.gravity + def.body_force;
   std::vector<Mat3> eps(n, Mat3::Zero());
-  // F(u) = (rho/dt) u - eta_p Lap u - r div eps(u) (walls at their velocity).
+  // F(u) = (rho/dt) u - eta_p Lap u - r div eps(u) + s J u (walls at their velocity).
   auto apply = [&](const std::vector<Vec3>& u, std::vector<Vec3>& out, bool with_inertia, bool walls_move = false) {
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i)
-      if (r_of[i] > 0) eps[i] = r_of[i] * strain(i, u, walls_move);
+      if (r_of[i] > 0) {
+        if (stabilised) grad_u[i] = gradient(i, u, walls_move);
+        eps[i] = r_of[i] * strain(i, u, walls_move);
+      }
+    if (stabilised) jump_pairs(u);
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i) {
       if (r_of[i] == 0) continue;
       out[i] = -eta_of[i] * laplacian(i, u, walls_move) - divergence(i, eps);
+      if (stabilised) out[i] += jump_direct[i] - divergence(i, jump_q);
       if (with_inertia) out[i] += (p.density[i] / dt) * u[i];
       if (def.dim == 2) out[i].z() = 0;
     }
@@ -229,10 +245,81 @@ void Scene::Impl::yield_alg2(double dt, StepReport& rep) {
       if (r_of[i] == 0) continue;
       double sw = 0;
       for (auto j : nbr.of(i)) sw += weight(domain.delta(p.position[i], p.position[j]).norm(), re);
-      diag[i] = p.density[i] / dt + (eta_of[i] + r_of[i]) * c * sw;
+      diag[i] = p.density[i] / dt + (eta_of[i] + r_of[i] + s_of[i]) * c * sw;
     }
   }
   int iterations = 0;
+  // Jacobi-preconditioned conjugate gradients on the fluid rows: A x = rhs, x holding the start.
+  auto solve = [&](const std::function<void(const std::vector<Vec3>&, std::vector<Vec3>&)>& A, const std::vector<double>& dg,
+                   const char* what) {
+    A(x, q);
+    double rz = 0, bnorm = 0, r2 = 0;
+#pragma omp parallel for schedule(static) reduction(+ : rz, bnorm, r2)
+    for (long i = 0; i < n; ++i) {
+      if (r_of[i] == 0) continue;
+      rr[i] = rhs[i] - q[i];
+      z[i] = rr[i] / dg[i];
+      d[i] = z[i];
+      rz += rr[i].dot(z[i]);
+      bnorm += rhs[i].squaredNorm();
+      r2 += rr[i].squaredNorm();
+    }
+    const double tol2 = std::pow(def.solver_tolerance, 2) * bnorm;
+    int it = 0;
+    for (; it < def.solver_max_iterations && r2 > tol2; ++it) {
+      A(d, q);
+      double dq = 0;
+#pragma omp parallel for schedule(static) reduction(+ : dq)
+      for (long i = 0; i < n; ++i)
+        if (r_of[i] > 0) dq += d[i].dot(q[i]);
+      const double alpha = rz / dq;
+      double rz1 = 0;
+      r2 = 0;
+#pragma omp parallel for schedule(static) reduction(+ : rz1, r2)
+      for (long i = 0; i < n; ++i) {
+        if (r_of[i] == 0) continue;
+        x[i] += alpha * d[i];
+        rr[i] -= alpha * q[i];
+        z[i] = rr[i] / dg[i];
+        rz1 += rr[i].dot(z[i]);
+        r2 += rr[i].squaredNorm();
+      }
+      const double beta = rz1 / rz;
+      rz = rz1;
+#pragma omp parallel for schedule(static)
+      for (long i = 0; i < n; ++i)
+        if (r_of[i] > 0) d[i] = z[i] + beta * d[i];
+    }
+    if (r2 > tol2) throw SolverError(what, it, std::sqrt(r2 / std::max(bnorm, 1e-300)));
+    iterations += it;
+  };
+  if (def.alg2_multiplier_projection) {
+    // The multiplier's part in the null space of div (odd-even stress modes that exert no force)
+    // taken out: lambda <- eps(phi) with -div eps(phi) = -div lambda (least squares, walls at rest).
+    std::vector<double> dg(n, 0.0);
+    for (long i = 0; i < n; ++i)
+      if (r_of[i] > 0) dg[i] = (diag[i] - p.density[i] / dt) / (eta_of[i] + r_of[i] + s_of[i]);
+    for (long i = 0; i < n; ++i) {
+      x[i] = Vec3::Zero();
+      if (r_of[i] == 0) continue;
+      rhs[i] = -divergence(i, alg2_lambda);
+      if (def.dim == 2) rhs[i].z() = 0;
+    }
+    solve([&](const std::vector<Vec3>& v, std::vector<Vec3>& out) {
+      for (long i = 0; i < n; ++i)
+        if (r_of[i] > 0) eps[i] = strain(i, v, false);
+      for (long i = 0; i < n; ++i) {
+        if (r_of[i] == 0) continue;
+        out[i] = -divergence(i, eps);
+        if (def.dim == 2) out[i].z() = 0;
+      }
+    }, dg, "ALG2: the multiplier's projection did not converge");
+    for (long i = 0; i < n; ++i)
+      if (r_of[i] > 0) alg2_lambda[i] = strain(i, x, false);
+  }
+  // gamma from (A2) at u^n.
+  for (long i = 0; i < n; ++i)
+    if (r_of[i] > 0) alg2_gamma[i] = relaxed_strain(alg2_lambda[i] + r_of[i] * strain(i, p.velocity, true), ty_of[i], r_of[i]);
   double change = 0;
   std::vector<Vec3> u = p.velocity;
   for (int k = 0; k < def.alg2_iterations; ++k) {
@@ -240,6 +327,7 @@ void Scene::Impl::yield_alg2(double dt, StepReport& rep) {
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i)
       if (r_of[i] > 0) alg2_work[i] = alg2_lambda[i] - r_of[i] * alg2_gamma[i];
+#pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i) {
       if (r_of[i] == 0) continue;
       Vec3 b = p.density[i] * (p.velocity[i] / dt + accel) + divergence(i, alg2_work) - f0[i];
@@ -248,43 +336,8 @@ void Scene::Impl::yield_alg2(double dt, StepReport& rep) {
       rhs[i] = b;
     }
     for (long i = 0; i < n; ++i) x[i] = p.kind[i] == ParticleKind::fluid ? u[i] : Vec3::Zero();
-    apply(x, q, true);
-    double rz = 0, bnorm = 0;
-    for (long i = 0; i < n; ++i) {
-      if (r_of[i] == 0) continue;
-      rr[i] = rhs[i] - q[i];
-      z[i] = rr[i] / diag[i];
-      d[i] = z[i];
-      rz += rr[i].dot(z[i]);
-      bnorm += rhs[i].squaredNorm();
-    }
-    const double tol2 = std::pow(def.solver_tolerance, 2) * bnorm;
-    int it = 0;
-    for (; it < def.solver_max_iterations; ++it) {
-      double r2 = 0;
-      for (long i = 0; i < n; ++i)
-        if (r_of[i] > 0) r2 += rr[i].squaredNorm();
-      if (r2 <= tol2) break;
-      apply(d, q, true);
-      double dq = 0;
-      for (long i = 0; i < n; ++i)
-        if (r_of[i] > 0) dq += d[i].dot(q[i]);
-      const double alpha = rz / dq;
-      double rz1 = 0;
-      for (long i = 0; i < n; ++i) {
-        if (r_of[i] == 0) continue;
-        x[i] += alpha * d[i];
-        rr[i] -= alpha * q[i];
-        z[i] = rr[i] / diag[i];
-        rz1 += rr[i].dot(z[i]);
-      }
-      const double beta = rz1 / rz;
-      rz = rz1;
-      for (long i = 0; i < n; ++i)
-        if (r_of[i] > 0) d[i] = z[i] + beta * d[i];
-    }
-    if (it >= def.solver_max_iterations) throw SolverError("ALG2: the u-step's conjugate gradients did not converge", it, 0);
-    iterations += it;
+    solve([&](const std::vector<Vec3>& v, std::vector<Vec3>& out) { apply(v, out, true); }, diag,
+          "ALG2: the u-step's conjugate gradients did not converge");
     for (long i = 0; i < n; ++i)
       if (r_of[i] > 0) u[i] = x[i];
     // (A2), (A3)

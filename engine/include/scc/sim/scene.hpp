@@ -88,6 +88,10 @@ namespace scc {
     "Bingham materials: the bi-viscosity law (regularised) or the augmented-Lagrangian yield step ALG2 (docs/rheology.md)") \
   X(double, alg2_penalty, 0.0, "Pa s", at_least(0), "ALG2: the augmentation r; 0: the plastic viscosity")         \
   X(int, alg2_iterations, 10, "-", closed(1, 500), "ALG2: iterations (viscous solve, local projection, multiplier) per step") \
+  X(bool, alg2_multiplier_projection, false, "-", any(),                                                          \
+    "ALG2: each step the multiplier is replaced by its least-squares part eps(phi) in the range of the strain operator (same force, no odd-even stress modes)") \
+  X(double, alg2_stabilisation, 1.0, "-", closed(0, 1),                                                            \
+    "ALG2: theta of the jump term s J u, s = theta r, that damps the odd-even velocity modes the strain rate cannot see and leaves linear (rigid) motion alone (docs/rheology.md)") \
   X(std::string, viscosity_rate, "lagged", "-", one_of("lagged|extrapolated"),                                      \
     "shear rate of the rheology stage: of u^n (lagged) or of u^n + (dt/dt_prev)(u^n - u^(n-1)) (docs/method.md, \"Viscosity at the new velocity\")") \
   X(int, viscosity_passes, 1, "-", closed(1, 50),                                                                   \
