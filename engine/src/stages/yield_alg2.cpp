@@ -157,8 +157,7 @@ void Scene::Impl::yield_alg2(double dt, StepReport& rep) {
     }
     return G;
   };
-  auto strain = [&](long i, const std::vector<Vec3>& u, bool walls_move) {
-    const Mat3 G = gradient(i, u, walls_move);
+  auto strain_of_gradient = [&](const Mat3& G) {
     Mat3 e = G + G.transpose();
     if (dim == 2) {
       e.row(2).setZero();
@@ -166,6 +165,7 @@ void Scene::Impl::yield_alg2(double dt, StepReport& rep) {
     }
     return deviator(e, dim);
   };
+  auto strain = [&](long i, const std::vector<Vec3>& u, bool walls_move) { return strain_of_gradient(gradient(i, u, walls_move)); };
   auto divergence = [&](long i, const std::vector<Mat3>& T) {
     Vec3 f = T[i] * st.A[i];
     for (std::size_t k = st.off[i]; k < st.off[i + 1]; ++k)
@@ -220,8 +220,9 @@ void Scene::Impl::yield_alg2(double dt, StepReport& rep) {
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; ++i)
       if (r_of[i] > 0) {
-        if (stabilised) grad_u[i] = gradient(i, u, walls_move);
-        eps[i] = r_of[i] * strain(i, u, walls_move);
+        const Mat3 G = gradient(i, u, walls_move);
+        if (stabilised) grad_u[i] = G;
+        eps[i] = r_of[i] * strain_of_gradient(G);
       }
     if (stabilised) jump_pairs(u);
 #pragma omp parallel for schedule(static)
