@@ -42,3 +42,83 @@ scc.test("courant_acceleration out of range is an error that names it", function
   local ok, err = pcall(scc.scene, { dim = 2, spacing = l0, courant_acceleration = 2 })
   E.that(not ok and tostring(err):find("courant_acceleration", 1, true), tostring(err))
 end)
+
+-- The adaptive step (dt_error_tolerance, docs/method.md "Adaptive step"). A decaying shear wave
+-- u_x = U sin(k y) in a fully periodic 2D box of a Newtonian fluid, no gravity: divergence-free, so
+-- only the implicit viscosity acts, u^(n+1) = u^n / (1 + lambda dt) per mode, lambda = nu k^2 (to
+-- the MPS Laplacian's accuracy). The step report's dt_error is dt |a(n+1/2) - a(n-1/2)| /
+-- (dt + dt_prev), rms over the fluid (here per particle: cells of half a spacing), which for this
+-- mode is about |u''| dt / 2 = lambda^2 |u| dt / 2.
+local function shear_wave(opts)
+  local n, rho, eta, U = 16, 1000, 10, 0.01
+  local L = n * l0
+  local o = { dim = 2, spacing = l0, gravity = { 0, 0 }, courant = 1, threads = 1, solver_tolerance = 1e-10,
+              periodic = { x = { 0, L }, y = { 0, L } } }
+  for k, v in pairs(opts) do o[k] = v end
+  local s = scc.scene(o)
+  s:material{ name = "w", density = rho, viscosity = eta }
+  for j = 0, n - 1 do
+    local y = (j + 0.5) * l0
+    local row = {}
+    for i = 0, n - 1 do row[#row + 1] = { (i + 0.5) * l0, y } end
+    s:add_particles("w", row, { velocity = { U * math.sin(2 * math.pi * y / L), 0 } })
+  end
+  return s, eta / rho * (2 * math.pi / L) ^ 2, U
+end
+
+scc.test("dt_error is the second difference of the velocity, about |u''| dt / 2", function()
+  local dt = 2e-3
+  local s, lambda, U = shear_wave{ dt_max = dt, dt_min = dt, dt_error_cell = 0.5 }
+  local v = { s:field("velocity", "fluid") }
+  local reports = {}
+  for k = 1, 3 do
+    reports[k] = s:step()
+    v[k + 1] = s:field("velocity", "fluid")
+  end
+  E.equal(reports[1].dt_error, 0, "no step before the first: no estimate")
+  -- Steps 2 and 3 from the velocities read between the steps.
+  for k = 2, 3 do
+    local sum = 0
+    for i = 1, #v[1] do
+      for c = 1, 2 do
+        local a1 = (v[k + 1][i][c] - v[k][i][c]) / dt
+        local a0 = (v[k][i][c] - v[k - 1][i][c]) / dt
+        sum = sum + (a1 - a0) ^ 2
+      end
+    end
+    local expected = 0.5 * math.sqrt(sum / #v[1])
+    E.near(reports[k].dt_error, expected, 1e-9 * expected, "step " .. k .. ": the estimate from the fields")
+    -- Against the mode: rms |u| of the step before, lambda^2 dt / 2 (backward Euler: over (1 + lambda dt)^2).
+    local rms = 0
+    for i = 1, #v[k - 1] do rms = rms + v[k - 1][i][1] ^ 2 end
+    rms = math.sqrt(rms / #v[k - 1])
+    local analytic = rms * lambda ^ 2 * dt / (2 * (1 + lambda * dt) ^ 2)
+    E.that(math.abs(reports[k].dt_error / analytic - 1) < 0.15,
+           ("step %d: dt_error %.4g against lambda^2 |u| dt / 2 = %.4g"):format(k, reports[k].dt_error, analytic))
+  end
+  E.that(U > 0)
+  s:close()
+end)
+
+scc.test("the controller: the next dt from the estimate, within dt_growth, 0.2 and dt_error_min", function()
+  local dt = 2e-3
+  -- The estimate of step 2 at a fixed dt (the run above), then the same run with a tolerance of a
+  -- quarter of it: the third step takes 0.9 / 4 of dt (above 0.2), and with dt_error_min = 0.5 dt that.
+  local s0 = shear_wave{ dt_max = dt, dt_min = dt, dt_error_cell = 0.5 }
+  s0:step()
+  local e2 = s0:step().dt_error
+  s0:close()
+  E.that(e2 > 0, "a nonzero estimate")
+  for _, case in ipairs{ { tol = e2 / 4, min = 0, next = 0.9 / 4 * dt },
+                         { tol = e2 / 4, min = 0.5 * dt, next = 0.5 * dt },
+                         { tol = e2 / 100, min = 0, next = 0.2 * dt },
+                         { tol = e2 * 100, min = 0, next = dt } } do   -- would grow: dt_max holds it
+    local s = shear_wave{ dt_max = dt, dt_error_cell = 0.5, dt_error_tolerance = case.tol, dt_error_min = case.min }
+    E.near(s:step().dt, dt, 1e-15, "first step at dt_max")
+    local r2 = s:step()
+    E.near(r2.dt, dt, 1e-15, "second step at dt_max (the first has no estimate)")
+    E.near(r2.dt_error, e2, 1e-9 * e2, "the same estimate as the fixed-step run")
+    E.near(s:step().dt, case.next, 1e-12 * dt, ("tolerance %.3g, dt_error_min %.3g"):format(case.tol, case.min))
+    s:close()
+  end
+end)

@@ -307,6 +307,7 @@ struct Scene::Impl : State {
   void save_state(StepUndo& u) const;
   void restore_state(const StepUndo& u);
   StepReport advance(double dt);  // one attempt at a step of dt; throws on failure
+  double step_error(double dt) const;  // m/s^2: the adaptive step's local error per unit step (step.cpp)
   void reject(const Error& e, double& dt, int& rejected);
   void update_walls(double t_new, double dt);
   // Rebuilds the lists if needed (dt: the step about to be taken, for the motion within it); true if it did.

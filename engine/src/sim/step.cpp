@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <unordered_map>
 
 #include "scc/core/error.hpp"
 #include "scc/mps/kernel.hpp"
@@ -71,7 +72,14 @@ StepReport Scene::step() {
       s.drain_outlets(rep);
       s.pour_inlets(s.clock.time, dt, rep);
       rep.rejected = rejected;
-      s.clock.dt_limit = std::min(s.def.dt_max, s.clock.dt_limit * s.def.dt_growth);
+      double limit = std::min(s.def.dt_max, s.clock.dt_limit * s.def.dt_growth);
+      // The adaptive step: the error per unit step grows with dt (first order), so the dt that
+      // would have met the tolerance is dt tol / (e/dt); 0.9 of it, at most dt_growth times and at
+      // least 0.2 times this step's.
+      if (s.def.dt_error_tolerance > 0 && rep.dt_error > 0)
+        limit = std::min(limit, std::max(s.def.dt_error_min,
+                                         dt * std::clamp(0.9 * s.def.dt_error_tolerance / rep.dt_error, 0.2, s.def.dt_growth)));
+      s.clock.dt_limit = limit;
       return rep;
     } catch (const SolverError& e) {
       s.reject(e, dt, rejected);
@@ -167,6 +175,43 @@ void Scene::Impl::rheology_and_viscosity(double dt, StepReport& rep) {
   rep.viscosity_iterations = iterations;
 }
 
+// The local error of the step (docs/method.md, "Adaptive step"). Backward Euler's local error in u
+// is about (dt^2 / 2) u''; with u'' from the two last velocity increments, a(n+1/2) = (u(n+1) -
+// u(n)) / dt and a(n-1/2) = (u(n) - u(n-1)) / dt_prev, over (dt + dt_prev) / 2, it is
+// e_i = dt^2 |a(n+1/2) - a(n-1/2)| / (dt + dt_prev), and e_i / dt per unit step. Returned: the rms
+// of e_i / dt over the fluid (m/s^2); 0 when there is no step before (a first step, a restart
+// without dt_last). u(n-1) is the saved state's velocity_old, u(n) the step's velocity_old.
+double Scene::Impl::step_error(double dt) const {
+  const double dt_prev = undo.clock.dt_last;
+  const long n = static_cast<long>(p.size());
+  if (!(dt_prev > 0) || static_cast<long>(undo.p.size()) != n) return 0;
+  // Coarse-grained: the change of acceleration averaged over cubic cells of dt_error_cell l0, so
+  // that the particle-scale noise of the step (impulses of alternating sign between neighbours)
+  // cancels and the flow's own change of acceleration remains.
+  const double h = std::max(def.dt_error_cell, 1e-9) * def.spacing;
+  std::unordered_map<std::int64_t, std::pair<Vec3, long>> cells;
+  cells.reserve(static_cast<std::size_t>(n / 8 + 16));
+  for (long i = 0; i < n; ++i) {
+    if (p.kind[i] != ParticleKind::fluid || !p.active[i]) continue;
+    const Vec3 a1 = (p.velocity[i] - p.velocity_old[i]) / dt;
+    const Vec3 a0 = (p.velocity_old[i] - undo.p.velocity_old[i]) / dt_prev;
+    const Vec3& x = p.position[i];
+    const auto c = [&](int k) { return static_cast<std::int64_t>(std::floor(x[k] / h)) & 0x1fffff; };
+    auto& cell = cells[(c(0) << 42) | (c(1) << 21) | c(2)];
+    if (cell.second == 0) cell.first.setZero();
+    cell.first += a1 - a0;
+    cell.second += 1;
+  }
+  double sum = 0;
+  long count = 0;
+  for (const auto& [key, cell] : cells) {
+    sum += cell.first.squaredNorm() / static_cast<double>(cell.second);  // count * |mean|^2
+    count += cell.second;
+  }
+  if (count == 0) return 0;
+  return dt / (dt + dt_prev) * std::sqrt(sum / static_cast<double>(count));
+}
+
 StepReport Scene::Impl::advance(double dt) {
   Impl& s = *this;
   StepReport rep;
@@ -234,6 +279,7 @@ StepReport Scene::Impl::advance(double dt) {
   s.clock.steps += 1;
   s.clock.dt_last = dt;
   s.check_state();
+  rep.dt_error = s.step_error(dt);
 
   rep.step = s.clock.steps;
   rep.time = s.clock.time;
