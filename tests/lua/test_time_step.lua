@@ -68,7 +68,7 @@ end
 
 scc.test("dt_error is the second difference of the velocity, about |u''| dt / 2", function()
   local dt = 2e-3
-  local s, lambda, U = shear_wave{ dt_max = dt, dt_min = dt, dt_error_cell = 0.5 }
+  local s, lambda, U = shear_wave{ dt_max = dt, dt_min = dt, dt_error_cell = 0.5, dt_error_tolerance = 1e9 }
   local v = { s:field("velocity", "fluid") }
   local reports = {}
   for k = 1, 3 do
@@ -76,6 +76,10 @@ scc.test("dt_error is the second difference of the velocity, about |u''| dt / 2"
     v[k + 1] = s:field("velocity", "fluid")
   end
   E.equal(reports[1].dt_error, 0, "no step before the first: no estimate")
+  local off = shear_wave{ dt_max = dt, dt_min = dt }
+  off:step()
+  E.equal(off:step().dt_error, 0, "without dt_error_tolerance no estimate is made")
+  off:close()
   -- Steps 2 and 3 from the velocities read between the steps.
   for k = 2, 3 do
     local sum = 0
@@ -104,7 +108,7 @@ scc.test("the controller: the next dt from the estimate, within dt_growth, 0.2 a
   local dt = 2e-3
   -- The estimate of step 2 at a fixed dt (the run above), then the same run with a tolerance of a
   -- quarter of it: the third step takes 0.9 / 4 of dt (above 0.2), and with dt_error_min = 0.5 dt that.
-  local s0 = shear_wave{ dt_max = dt, dt_min = dt, dt_error_cell = 0.5 }
+  local s0 = shear_wave{ dt_max = dt, dt_min = dt, dt_error_cell = 0.5, dt_error_tolerance = 1e9 }
   s0:step()
   local e2 = s0:step().dt_error
   s0:close()

@@ -279,7 +279,7 @@ StepReport Scene::Impl::advance(double dt) {
   s.clock.steps += 1;
   s.clock.dt_last = dt;
   s.check_state();
-  rep.dt_error = s.step_error(dt);
+  if (s.def.dt_error_tolerance > 0) rep.dt_error = s.step_error(dt);  // only where it is asked for
 
   rep.step = s.clock.steps;
   rep.time = s.clock.time;

@@ -51,7 +51,7 @@ namespace scc {
   X(double, dt_error_min, 0.0, "s", at_least(0), "adaptive step: the controller never asks for a step below this (the step of the fast flow; a step-independent jump, an impulsively moved wall, does not shrink it further)") \
   X(double, dt_error_cell, 4.0, "l0", positive(), "adaptive step: the edge of the cubic cells over which the change of acceleration is averaged") \
   X(double, dt_error_tolerance, 0.0, "m/s^2", at_least(0),                                                        \
-    "adaptive step: the local error of the first-order step per unit step, e/dt = dt |a(n+1/2) - a(n-1/2)| / (dt + dt_prev) (a averaged over cells of dt_error_cell, rms over the fluid; docs/method.md, \"Adaptive step\"), is kept near this: the next dt = dt min(dt_growth, max(0.2, 0.9 tol / (e/dt))), not below dt_error_min; 0: off (the estimate is reported all the same)") \
+    "adaptive step: the local error of the first-order step per unit step, e/dt = dt |a(n+1/2) - a(n-1/2)| / (dt + dt_prev) (a averaged over cells of dt_error_cell, rms over the fluid; docs/method.md, \"Adaptive step\"), is kept near this: the next dt = dt min(dt_growth, max(0.2, 0.9 tol / (e/dt))), not below dt_error_min; 0: off (and no estimate)") \
   X(double, collision_distance, 0.8, "l0", closed_open(0, 1), "collision guard: approaching pairs closer than this are pushed apart") \
   X(double, collision_restitution, 0.2, "-", closed(0, 1), "restitution of the collision guard")                  \
   X(double, density_weight, 0.01, "-", closed(0, 1), "gamma: share of the density-deviation source in the PPE")   \
@@ -201,7 +201,7 @@ struct StepReport {
   int drained = 0;        // fluid particles taken out by outlets after the step
   int rejected = 0;       // attempts of this step rejected before it succeeded (dt halved each time)
   // m/s^2: the step's local error estimate per unit step, dt |a(n+1/2) - a(n-1/2)| / (dt + dt_prev),
-  // rms over the fluid (0 in a first step); the adaptive step (dt_error_tolerance) reads it.
+  // rms over the fluid (0 in a first step, and without dt_error_tolerance); the adaptive step reads it.
   double dt_error = 0;
   double max_speed = 0;   // m/s, fluid, after the step
   double kinetic_energy = 0;  // J (per metre depth in 2D)
