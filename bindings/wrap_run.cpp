@@ -27,13 +27,14 @@ const LuaKey kRunLuaKeys[4] = {
 namespace {
 
 void push_step_report(lua_State* L, const StepReport& r) {
-  lua_createtable(L, 0, 21);
+  lua_createtable(L, 0, 22);
   set_integer(L, "step", r.step);
   set_number(L, "time", r.time);
   set_number(L, "dt", r.dt);
   set_integer(L, "viscosity_iterations", r.viscosity_iterations);
   set_number(L, "viscosity_residual", r.viscosity_residual);
   set_number(L, "alg2_change", r.alg2_change);
+  set_number(L, "alg2_uniform_force", r.alg2_uniform_force);
   set_number(L, "dt_error", r.dt_error);
   set_integer(L, "pressure_iterations", r.pressure_iterations);
   set_number(L, "pressure_residual", r.pressure_residual);

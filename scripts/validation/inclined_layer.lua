@@ -95,7 +95,9 @@ end
 local t, steps, drift, mean_u, max_u = 0, 0, 0, 0, 0
 while t < t_end - 1e-9 do
   local t0 = t
-  local r = scene:run{ t_end = math.min(t + every, t_end), progress = false }
+  local uniform = 0  -- ALG2: the largest uniform-stress force figure of the interval's steps
+  local r = scene:run{ t_end = math.min(t + every, t_end), progress = false,
+                       on_step = function(info) uniform = math.max(uniform, info.alg2_uniform_force) return true end }
   steps, t = steps + r.steps, scene:time()
   local v = scene:field("velocity", "fluid")
   local sum, sx = 0, 0
@@ -106,7 +108,8 @@ while t < t_end - 1e-9 do
   end
   mean_u = sum / #v
   drift = drift + (t - t0) * sx / #v
-  print(string.format("    t %5.2f s  mean speed %.3e m/s  max %.3e m/s", t, mean_u, max_u))
+  print(string.format("    t %5.2f s  mean speed %.3e m/s  max %.3e m/s%s", t, mean_u, max_u,
+    uniform > 0 and string.format("  uniform-stress force l0|A+sum b| max %.3f", uniform) or ""))
   if rows and t >= rows_from - 1e-9 then print_rows() end
 end
 if h > hy then

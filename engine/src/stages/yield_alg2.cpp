@@ -18,6 +18,7 @@
 // (alg2_stabilisation = theta): (A1) also carries s J u, s = theta r, a jump term that the
 // gradient's odd-even null space cannot escape and that vanishes for linear u (docs/rheology.md
 // "Session 21"; it is part of the fixed point, consistent to O(l0) for smooth u).
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -101,6 +102,104 @@ void Scene::Impl::yield_alg2(double dt, StepReport& rep) {
     alg2_lambda[i] = unpack_symmetric(p.yield_multiplier_d[i], p.yield_multiplier_s[i]);
     velocity_gradient_of(i, p.velocity, true, &alg2_minv[i]);
   }
+  // alg2_balanced_weights: symmetric pair weights w'_ij = w_ij max(0, 1 + (psi_i - psi_j) . r_ij)
+  // whose first moment sum_j w'_ij r_ij / |r_ij|^2 vanishes at every interior fluid particle
+  // (fluid, not on the free surface, no wall or surface particle among its neighbours; psi = 0
+  // elsewhere). On such a neighbourhood the adjoint divergence gives a uniform stress (nearly) no
+  // force: T (A_i + sum b_k) = T d/n0 sum_j w'/r^2 (M_i^-1 + M_j^-1) r_ij, whose first-moment part
+  // is gone and whose rest is of the order of l0 grad M^-1 (docs/rheology.md, "Session 22").
+  // psi solves, to first order, K psi = -mu: mu_i = sum_j w/r^2 r_ij, (K psi)_i = sum_j w/r^2
+  // r_ij r_ij^T (psi_i - psi_j), symmetric positive definite on the interior (psi = 0 around it),
+  // by block-Jacobi CG. M^-1 is then taken with w'.
+  std::vector<Vec3> psi(n, Vec3::Zero());
+  const double re_b = def.re_density * def.spacing;
+  auto pair_scale = [&](long i, long j, const Vec3& r) {
+    return def.alg2_balanced_weights ? std::max(0.0, 1.0 + (psi[i] - psi[j]).dot(r)) : 1.0;
+  };
+  if (def.alg2_balanced_weights) {
+    std::vector<std::uint8_t> inner(n, 0);
+    for (long i = 0; i < n; ++i) {
+      if (r_of[i] == 0 || p.surface[i]) continue;
+      bool cut = false;
+      for (auto j : nbr.near(i)) {
+        if (p.kind[j] != ParticleKind::fluid || p.surface[j] || r_of[j] == 0) {
+          const Vec3 r = domain.delta(p.position[i], p.position[j]);
+          if (weight(r.norm(), re_b) > 0) { cut = true; break; }
+        }
+      }
+      inner[i] = !cut;
+    }
+    const int dim = def.dim;
+    auto apply_k = [&](const std::vector<Vec3>& x, std::vector<Vec3>& y) {
+#pragma omp parallel for schedule(static)
+      for (long i = 0; i < n; ++i) {
+        y[i].setZero();
+        if (!inner[i]) continue;
+        for (auto j : nbr.near(i)) {
+          const Vec3 r = domain.delta(p.position[i], p.position[j]);
+          const double d2 = r.squaredNorm();
+          const double w = weight(std::sqrt(d2), re_b);
+          if (w == 0) continue;
+          y[i] += (w / d2) * r * r.dot(x[i] - (inner[j] ? x[j] : Vec3::Zero()));
+        }
+      }
+    };
+    std::vector<Vec3> rhs(n, Vec3::Zero()), res(n), z(n), q(n), kq(n);
+    std::vector<Mat3> dinv(n, Mat3::Identity());
+    for (long i = 0; i < n; ++i) {
+      if (!inner[i]) continue;
+      Mat3 K = Mat3::Zero();
+      for (auto j : nbr.near(i)) {
+        const Vec3 r = domain.delta(p.position[i], p.position[j]);
+        const double d2 = r.squaredNorm();
+        const double w = weight(std::sqrt(d2), re_b);
+        if (w == 0) continue;
+        rhs[i] -= (w / d2) * r;
+        K += (w / d2) * r * r.transpose();
+      }
+      if (dim == 2) { K(2, 2) = 1; rhs[i].z() = 0; }
+      dinv[i] = K.inverse();
+    }
+    auto dot = [&](const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+      double sum = 0;
+      for (long i = 0; i < n; ++i) sum += a[i].dot(b[i]);
+      return sum;
+    };
+    res = rhs;
+    for (long i = 0; i < n; ++i) z[i] = dinv[i] * res[i];
+    q = z;
+    double rz = dot(res, z);
+    const double norm0 = std::sqrt(dot(rhs, rhs));
+    for (int it = 0; it < 1000 && norm0 > 0; ++it) {
+      apply_k(q, kq);
+      const double alpha = rz / dot(q, kq);
+      for (long i = 0; i < n; ++i) {
+        psi[i] += alpha * q[i];
+        res[i] -= alpha * kq[i];
+      }
+      if (std::sqrt(dot(res, res)) < 1e-10 * norm0) break;
+      for (long i = 0; i < n; ++i) z[i] = dinv[i] * res[i];
+      const double rz1 = dot(res, z);
+      for (long i = 0; i < n; ++i) q[i] = z[i] + (rz1 / rz) * q[i];
+      rz = rz1;
+    }
+    // M^-1 with the balanced weights (velocity_gradient_of's moment matrix, w -> w').
+    for (long i = 0; i < n; ++i) {
+      if (r_of[i] == 0) continue;
+      mps::MomentMatrix m;
+      for (auto j : nbr.near(i)) {
+        if (is_boundary(p.kind[j]) && walls[p.wall[j]].def.slip != WallSlip::no_slip) continue;
+        const Vec3 r = domain.delta(p.position[i], p.position[j]);
+        if (is_boundary(p.kind[j]) && occluded(i, j, r)) continue;
+        const double d2 = r.squaredNorm();
+        const double w = weight(std::sqrt(d2), re_b);
+        if (w == 0) continue;
+        m.add(r, pair_scale(i, j, r) * w / d2);
+      }
+      const Mat3 M = m.normalised(lc.n0_density, dim);
+      alg2_minv[i] = std::abs(M.determinant()) > mps::well_spread_strain ? Mat3(M.inverse()) : Mat3::Identity();
+    }
+  }
   Stencil st;
   {
     const double re = def.re_density * def.spacing, rl = def.re_laplacian * def.spacing;
@@ -118,8 +217,9 @@ void Scene::Impl::yield_alg2(double dt, StepReport& rep) {
         const Vec3 r = domain.delta(p.position[i], p.position[j]);
         if (wall && occluded(i, j, r)) continue;
         const double d2 = r.squaredNorm();
-        const double w = weight(std::sqrt(d2), re);
-        if (w == 0) continue;
+        const double w0 = weight(std::sqrt(d2), re);
+        if (w0 == 0) continue;
+        const double w = w0 * pair_scale(i, j, r);
         const double c = wall ? noslip_beta(i, j, r) : 1.0;
         const Vec3 a = k0 * (w / d2) * (alg2_minv[i] * r);
         st.j.push_back(static_cast<std::int32_t>(j));
@@ -146,6 +246,24 @@ void Scene::Impl::yield_alg2(double dt, StepReport& rep) {
     st.off[n] = st.j.size();
     st.loff[n] = st.lj.size();
   }
+  // The force the adjoint divergence gives a uniform stress T, T (A_i + sum_k b_k): zero on a
+  // neighbourhood symmetric under point reflection (a lattice, a lattice in linear shear), nonzero
+  // where sheared rows have slid to unequal offsets (docs/rheology.md, "Session 22"). Reported as
+  // the largest l0 |A_i + sum_k b_k| over the fluid away from walls and the free surface (a
+  // neighbourhood there is cut, and a wall carries the traction), a number per unit stress: the
+  // spurious force per volume is about |T| / l0 times it.
+  double uniform = 0;
+  for (long i = 0; i < n; ++i) {
+    if (r_of[i] == 0 || p.surface[i]) continue;
+    Vec3 m = st.A[i];
+    bool cut = false;
+    for (std::size_t k = st.off[i]; k < st.off[i + 1] && !cut; ++k) {
+      cut = st.wall[k] || p.surface[st.j[k]] != 0;
+      m += st.b[k];
+    }
+    if (!cut) uniform = std::max(uniform, def.spacing * m.norm());
+  }
+  rep.alg2_uniform_force = uniform;
   const int dim = def.dim;
   // The corrected velocity gradient G_i (the strain's, before symmetrising).
   auto gradient = [&](long i, const std::vector<Vec3>& u, bool walls_move) {

@@ -94,6 +94,8 @@ namespace scc {
   X(int, alg2_iterations, 10, "-", closed(1, 500), "ALG2: iterations (viscous solve, local projection, multiplier) per step") \
   X(bool, alg2_multiplier_projection, false, "-", any(),                                                          \
     "ALG2: each step the multiplier is replaced by its least-squares part eps(phi) in the range of the strain operator (same force, no odd-even stress modes)") \
+  X(bool, alg2_balanced_weights, false, "-", any(),                                                             \
+    "ALG2: symmetric pair weights with a zero first moment at every interior fluid particle (a global solve per step), so that the divergence of a uniform stress is (nearly) zero on sheared neighbourhoods (docs/rheology.md, \"Session 22\")") \
   X(double, alg2_stabilisation, 1.0, "-", closed(0, 1),                                                            \
     "ALG2: theta of the jump term s J u, s = theta r, that damps the odd-even velocity modes the strain rate cannot see and leaves linear (rigid) motion alone (docs/rheology.md)") \
   X(std::string, viscosity_rate, "lagged", "-", one_of("lagged|extrapolated"),                                      \
@@ -190,6 +192,7 @@ struct StepReport {
   int viscosity_iterations = 0;
   double viscosity_residual = 0;
   double alg2_change = 0;  // Pa: ALG2, largest multiplier change of the last iteration
+  double alg2_uniform_force = 0;  // -: ALG2, largest l0 |A_i + sum b_k| (the adjoint divergence's force per unit uniform stress, interior fluid)
   int pressure_iterations = 0;
   double pressure_residual = 0;
   int collisions = 0;     // pairs pushed apart by the collision guard + particles put back off a wall surface
