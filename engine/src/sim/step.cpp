@@ -179,8 +179,9 @@ void Scene::Impl::rheology_and_viscosity(double dt, StepReport& rep) {
 // is about (dt^2 / 2) u''; with u'' from the two last velocity increments, a(n+1/2) = (u(n+1) -
 // u(n)) / dt and a(n-1/2) = (u(n) - u(n-1)) / dt_prev, over (dt + dt_prev) / 2, it is
 // e_i = dt^2 |a(n+1/2) - a(n-1/2)| / (dt + dt_prev), and e_i / dt per unit step. Returned: the rms
-// of e_i / dt over the fluid (m/s^2); 0 when there is no step before (a first step, a restart
-// without dt_last). u(n-1) is the saved state's velocity_old, u(n) the step's velocity_old.
+// over the fluid of e / dt with a(n+1/2) - a(n-1/2) averaged over its cell (each particle counts
+// with its cell's mean; m/s^2); 0 when there is no step before (a first step, a restart without
+// dt_last). u(n-1) is the saved state's velocity_old, u(n) the step's velocity_old.
 double Scene::Impl::step_error(double dt) const {
   const double dt_prev = undo.clock.dt_last;
   const long n = static_cast<long>(p.size());

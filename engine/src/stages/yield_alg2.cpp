@@ -110,7 +110,8 @@ void Scene::Impl::yield_alg2(double dt, StepReport& rep) {
   // is gone and whose rest is of the order of l0 grad M^-1 (docs/rheology.md, "Session 22").
   // psi solves, to first order, K psi = -mu: mu_i = sum_j w/r^2 r_ij, (K psi)_i = sum_j w/r^2
   // r_ij r_ij^T (psi_i - psi_j), symmetric positive definite on the interior (psi = 0 around it),
-  // by block-Jacobi CG. M^-1 is then taken with w'.
+  // by block-Jacobi CG to 1e-10 of a one-sided neighbourhood's moments (a SolverError otherwise).
+  // M^-1 is then taken with w'.
   std::vector<Vec3> psi(n, Vec3::Zero());
   const double re_b = def.re_density * def.spacing;
   auto pair_scale = [&](long i, long j, const Vec3& r) {
@@ -146,6 +147,7 @@ void Scene::Impl::yield_alg2(double dt, StepReport& rep) {
     };
     std::vector<Vec3> rhs(n, Vec3::Zero()), res(n), z(n), q(n), kq(n);
     std::vector<Mat3> dinv(n, Mat3::Identity());
+    std::vector<double> side(n, 0.0);  // sum_j w/r^2 |r_ij|: the first moment of a one-sided neighbourhood
     for (long i = 0; i < n; ++i) {
       if (!inner[i]) continue;
       Mat3 K = Mat3::Zero();
@@ -155,6 +157,7 @@ void Scene::Impl::yield_alg2(double dt, StepReport& rep) {
         const double w = weight(std::sqrt(d2), re_b);
         if (w == 0) continue;
         rhs[i] -= (w / d2) * r;
+        side[i] += (w / d2) * r.norm();
         K += (w / d2) * r * r.transpose();
       }
       if (dim == 2) { K(2, 2) = 1; rhs[i].z() = 0; }
@@ -170,19 +173,32 @@ void Scene::Impl::yield_alg2(double dt, StepReport& rep) {
     q = z;
     double rz = dot(res, z);
     const double norm0 = std::sqrt(dot(rhs, rhs));
-    for (int it = 0; it < 1000 && norm0 > 0; ++it) {
+    // The tolerance is relative to the first moments a one-sided neighbourhood would have (a
+    // lattice's rhs is round-off, which no relative reduction of it could meet).
+    double one_sided = 0;
+    for (long i = 0; i < n; ++i) one_sided += side[i] * side[i];
+    const double tol = 1e-10 * std::sqrt(one_sided);
+    constexpr int max_it = 1000;
+    bool converged = !(norm0 > tol);
+    int it = 0;
+    for (; it < max_it && !converged; ++it) {
       apply_k(q, kq);
       const double alpha = rz / dot(q, kq);
       for (long i = 0; i < n; ++i) {
         psi[i] += alpha * q[i];
         res[i] -= alpha * kq[i];
       }
-      if (std::sqrt(dot(res, res)) < 1e-10 * norm0) break;
+      converged = std::sqrt(dot(res, res)) < tol;
+      if (converged) break;
       for (long i = 0; i < n; ++i) z[i] = dinv[i] * res[i];
       const double rz1 = dot(res, z);
       for (long i = 0; i < n; ++i) q[i] = z[i] + (rz1 / rz) * q[i];
       rz = rz1;
     }
+    if (!converged)
+      throw SolverError("alg2_balanced_weights: the first-moment solve K psi = -mu did not reach 1e-10 (of a one-sided neighbourhood's moments) in " +
+                            std::to_string(max_it) + " iterations at t = " + format_number(clock.time) + " s",
+                        it, std::sqrt(dot(res, res)) / std::max(std::sqrt(one_sided), 1e-300));
     // M^-1 with the balanced weights (velocity_gradient_of's moment matrix, w -> w').
     for (long i = 0; i < n; ++i) {
       if (r_of[i] == 0) continue;
