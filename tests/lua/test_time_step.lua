@@ -50,7 +50,7 @@ end)
 -- (dt + dt_prev), rms over the fluid (here per particle: cells of half a spacing), which for this
 -- mode is about |u''| dt / 2 = lambda^2 |u| dt / 2.
 local function shear_wave(opts)
-  local n, rho, eta, U = 16, 1000, 10, 0.01
+  local n, rho, eta, U = 16, 1000, 10, 0.01  -- U: m/s
   local L = n * l0
   local o = { dim = 2, spacing = l0, gravity = { 0, 0 }, courant = 1, threads = 1, solver_tolerance = 1e-10,
               periodic = { x = { 0, L }, y = { 0, L } } }
@@ -63,12 +63,12 @@ local function shear_wave(opts)
     for i = 0, n - 1 do row[#row + 1] = { (i + 0.5) * l0, y } end
     s:add_particles("w", row, { velocity = { U * math.sin(2 * math.pi * y / L), 0 } })
   end
-  return s, eta / rho * (2 * math.pi / L) ^ 2, U
+  return s, eta / rho * (2 * math.pi / L) ^ 2
 end
 
 scc.test("dt_error is the second difference of the velocity, about |u''| dt / 2", function()
   local dt = 2e-3
-  local s, lambda, U = shear_wave{ dt_max = dt, dt_min = dt, dt_error_cell = 0.5, dt_error_tolerance = 1e9 }
+  local s, lambda = shear_wave{ dt_max = dt, dt_min = dt, dt_error_cell = 0.5, dt_error_tolerance = 1e9 }
   local v = { s:field("velocity", "fluid") }
   local reports = {}
   for k = 1, 3 do
@@ -100,7 +100,6 @@ scc.test("dt_error is the second difference of the velocity, about |u''| dt / 2"
     E.that(math.abs(reports[k].dt_error / analytic - 1) < 0.15,
            ("step %d: dt_error %.4g against lambda^2 |u| dt / 2 = %.4g"):format(k, reports[k].dt_error, analytic))
   end
-  E.that(U > 0)
   s:close()
 end)
 

@@ -96,12 +96,9 @@ void Scene::Impl::yield_alg2(double dt, StepReport& rep) {
     eta_of[i] = b.plastic_viscosity;
     p.viscosity[i] = b.plastic_viscosity;
   }
-  // The multiplier from its state fields; M^-1 at this step's positions.
-  for (long i = 0; i < n; ++i) {
-    if (r_of[i] == 0) continue;
-    alg2_lambda[i] = unpack_symmetric(p.yield_multiplier_d[i], p.yield_multiplier_s[i]);
-    velocity_gradient_of(i, p.velocity, true, &alg2_minv[i]);
-  }
+  // The multiplier from its state fields.
+  for (long i = 0; i < n; ++i)
+    if (r_of[i] > 0) alg2_lambda[i] = unpack_symmetric(p.yield_multiplier_d[i], p.yield_multiplier_s[i]);
   // alg2_balanced_weights: symmetric pair weights w'_ij = w_ij max(0, 1 + (psi_i - psi_j) . r_ij)
   // whose first moment sum_j w'_ij r_ij / |r_ij|^2 vanishes at every interior fluid particle
   // (fluid, not on the free surface, no wall or surface particle among its neighbours; psi = 0
@@ -131,24 +128,16 @@ void Scene::Impl::yield_alg2(double dt, StepReport& rep) {
       inner[i] = !cut;
     }
     const int dim = def.dim;
-    auto apply_k = [&](const std::vector<Vec3>& x, std::vector<Vec3>& y) {
-#pragma omp parallel for schedule(static)
-      for (long i = 0; i < n; ++i) {
-        y[i].setZero();
-        if (!inner[i]) continue;
-        for (auto j : nbr.near(i)) {
-          const Vec3 r = domain.delta(p.position[i], p.position[j]);
-          const double d2 = r.squaredNorm();
-          const double w = weight(std::sqrt(d2), re_b);
-          if (w == 0) continue;
-          y[i] += (w / d2) * r * r.dot(x[i] - (inner[j] ? x[j] : Vec3::Zero()));
-        }
-      }
-    };
+    // The interior rows' pairs (j, r_ij, w/r^2), once: K's products in the CG read them.
+    std::vector<std::size_t> off(n + 1, 0);
+    std::vector<std::int32_t> pj;
+    std::vector<Vec3> pr;
+    std::vector<double> pc;
     std::vector<Vec3> rhs(n, Vec3::Zero()), res(n), z(n), q(n), kq(n);
     std::vector<Mat3> dinv(n, Mat3::Identity());
     std::vector<double> side(n, 0.0);  // sum_j w/r^2 |r_ij|: the first moment of a one-sided neighbourhood
     for (long i = 0; i < n; ++i) {
+      off[i] = pj.size();
       if (!inner[i]) continue;
       Mat3 K = Mat3::Zero();
       for (auto j : nbr.near(i)) {
@@ -156,6 +145,9 @@ void Scene::Impl::yield_alg2(double dt, StepReport& rep) {
         const double d2 = r.squaredNorm();
         const double w = weight(std::sqrt(d2), re_b);
         if (w == 0) continue;
+        pj.push_back(static_cast<std::int32_t>(j));
+        pr.push_back(r);
+        pc.push_back(w / d2);
         rhs[i] -= (w / d2) * r;
         side[i] += (w / d2) * r.norm();
         K += (w / d2) * r * r.transpose();
@@ -163,6 +155,17 @@ void Scene::Impl::yield_alg2(double dt, StepReport& rep) {
       if (dim == 2) { K(2, 2) = 1; rhs[i].z() = 0; }
       dinv[i] = K.inverse();
     }
+    off[n] = pj.size();
+    auto apply_k = [&](const std::vector<Vec3>& x, std::vector<Vec3>& y) {
+#pragma omp parallel for schedule(static)
+      for (long i = 0; i < n; ++i) {
+        y[i].setZero();
+        for (std::size_t k = off[i]; k < off[i + 1]; ++k) {
+          const auto j = pj[k];
+          y[i] += pc[k] * pr[k] * pr[k].dot(x[i] - (inner[j] ? x[j] : Vec3::Zero()));
+        }
+      }
+    };
     auto dot = [&](const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
       double sum = 0;
       for (long i = 0; i < n; ++i) sum += a[i].dot(b[i]);
@@ -199,22 +202,24 @@ void Scene::Impl::yield_alg2(double dt, StepReport& rep) {
       throw SolverError("alg2_balanced_weights: the first-moment solve K psi = -mu did not reach 1e-10 (of a one-sided neighbourhood's moments) in " +
                             std::to_string(max_it) + " iterations at t = " + format_number(clock.time) + " s",
                         it, std::sqrt(dot(res, res)) / std::max(std::sqrt(one_sided), 1e-300));
-    // M^-1 with the balanced weights (velocity_gradient_of's moment matrix, w -> w').
-    for (long i = 0; i < n; ++i) {
-      if (r_of[i] == 0) continue;
-      mps::MomentMatrix m;
-      for (auto j : nbr.near(i)) {
-        if (is_boundary(p.kind[j]) && walls[p.wall[j]].def.slip != WallSlip::no_slip) continue;
-        const Vec3 r = domain.delta(p.position[i], p.position[j]);
-        if (is_boundary(p.kind[j]) && occluded(i, j, r)) continue;
-        const double d2 = r.squaredNorm();
-        const double w = weight(std::sqrt(d2), re_b);
-        if (w == 0) continue;
-        m.add(r, pair_scale(i, j, r) * w / d2);
-      }
-      const Mat3 M = m.normalised(lc.n0_density, dim);
-      alg2_minv[i] = std::abs(M.determinant()) > mps::well_spread_strain ? Mat3(M.inverse()) : Mat3::Identity();
+  }
+  // M^-1 at this step's positions: velocity_gradient_of's moment matrix (its pairs, its test for a
+  // degenerate neighbourhood), each pair weighted by pair_scale (1 without the balanced weights,
+  // so the same bits as velocity_gradient_of's; its gradient is not needed here).
+  for (long i = 0; i < n; ++i) {
+    if (r_of[i] == 0) continue;
+    mps::MomentMatrix m;
+    for (auto j : nbr.near(i)) {
+      if (is_boundary(p.kind[j]) && walls[p.wall[j]].def.slip != WallSlip::no_slip) continue;
+      const Vec3 r = domain.delta(p.position[i], p.position[j]);
+      if (is_boundary(p.kind[j]) && occluded(i, j, r)) continue;
+      const double d2 = r.squaredNorm();
+      const double w = weight(std::sqrt(d2), re_b);
+      if (w == 0) continue;
+      m.add(r, pair_scale(i, j, r) * w / d2);
     }
+    const Mat3 M = m.normalised(lc.n0_density, def.dim);
+    alg2_minv[i] = std::abs(M.determinant()) > mps::well_spread_strain ? Mat3(M.inverse()) : Mat3::Identity();
   }
   Stencil st;
   {
