@@ -10,7 +10,8 @@
 -- everywhere. Unlike the inclined plane (a dam break that comes to rest), there is no front and
 -- no transient: what moves is made by the scheme. Unlike validation (c)'s channel, the layer has a
 -- free surface and a hydrostatic pressure the PPE must carry.
--- Printed: the mean and largest speed at every sample and at the end, and the mean downslope
+-- Printed: the mean and largest speed at every sample (with the viscous step's iterations per
+-- step: the u-step's CG iterations summed over the iterations of ALG2) and at the end, and the mean downslope
 -- displacement over the run (the integral of the mean downslope velocity). Checked: the mean
 -- speed of the last sample below `mean_max` (default 1e-4 m/s, the rest rule's mean of
 -- docs/validation.md (i)).
@@ -96,8 +97,13 @@ local t, steps, drift, mean_u, max_u = 0, 0, 0, 0, 0
 while t < t_end - 1e-9 do
   local t0 = t
   local uniform = 0  -- ALG2: the largest uniform-stress force figure of the interval's steps
+  local vits = 0     -- viscous (ALG2: u-step CG) iterations of the interval
   local r = scene:run{ t_end = math.min(t + every, t_end), progress = false,
-                       on_step = function(info) uniform = math.max(uniform, info.alg2_uniform_force) return true end }
+                       on_step = function(info)
+                         uniform = math.max(uniform, info.alg2_uniform_force)
+                         vits = vits + info.viscosity_iterations
+                         return true
+                       end }
   steps, t = steps + r.steps, scene:time()
   local v = scene:field("velocity", "fluid")
   local sum, sx = 0, 0
@@ -108,8 +114,8 @@ while t < t_end - 1e-9 do
   end
   mean_u = sum / #v
   drift = drift + (t - t0) * sx / #v
-  print(string.format("    t %5.2f s  mean speed %.3e m/s  max %.3e m/s%s", t, mean_u, max_u,
-    uniform > 0 and string.format("  uniform-stress force l0|A+sum b| max %.3f", uniform) or ""))
+  print(string.format("    t %5.2f s  mean speed %.3e m/s  max %.3e m/s  %.1f viscous it./step%s", t, mean_u, max_u,
+    vits / math.max(r.steps, 1), uniform > 0 and string.format("  uniform-stress force l0|A+sum b| max %.3f", uniform) or ""))
   if rows and t >= rows_from - 1e-9 then print_rows() end
 end
 if h > hy then

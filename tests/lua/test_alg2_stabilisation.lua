@@ -56,6 +56,13 @@ scc.test("alg2_stabilisation damps the odd-even mode that the strain rate cannot
   local ratio = (A / a1 - 1) / (A / a0 - 1)
   print(("decrement ratio %.3f (about (eta + r) / eta = %.1f expected)"):format(ratio, (eta + r) / eta))
   E.that(ratio > 3 and ratio < 5, ("the stabilisation should damp the mode as a viscosity of eta + r: ratio %.3f"):format(ratio))
+  -- theta above 1 (docs/rheology.md "Session 23": theta = 10 slows the sheared rows' breakup):
+  -- the same mode damped as by eta + 10 r.
+  local a10 = amplitude(one_step(10, { A, 0 }, { -A, 0 }))
+  local ratio10 = (A / a10 - 1) / (A / a0 - 1)
+  print(("theta = 10: decrement ratio %.3f (about (eta + 10 r) / eta = %.1f expected)"):format(ratio10, (eta + 10 * r) / eta))
+  E.that(math.abs(ratio10 / ((eta + 10 * r) / eta) - 1) < 0.25,
+    ("theta = 10 should damp the mode as a viscosity of eta + 10 r: ratio %.3f"):format(ratio10))
 end)
 
 scc.test("alg2_stabilisation leaves a rigid translation alone", function()
@@ -104,5 +111,6 @@ scc.test("alg2_stabilisation leaves a rigid rotation alone, free surface include
 end)
 
 scc.test("alg2_stabilisation: out of range is an error", function()
-  E.error(function() scc.scene{ dim = 2, spacing = 0.02, alg2_stabilisation = 2 } end, "alg2_stabilisation", "2")
+  E.error(function() scc.scene{ dim = 2, spacing = 0.02, alg2_stabilisation = 101 } end, "alg2_stabilisation", "101")
+  E.error(function() scc.scene{ dim = 2, spacing = 0.02, alg2_stabilisation = -1 } end, "alg2_stabilisation", "-1")
 end)

@@ -96,8 +96,8 @@ namespace scc {
     "ALG2: each step the multiplier is replaced by its least-squares part eps(phi) in the range of the strain operator (same force, no odd-even stress modes)") \
   X(bool, alg2_balanced_weights, false, "-", any(),                                                             \
     "ALG2: symmetric pair weights with a zero first moment at every interior fluid particle (a global solve per step), so that the divergence of a uniform stress is (nearly) zero on sheared neighbourhoods (docs/rheology.md, \"Session 22\")") \
-  X(double, alg2_stabilisation, 1.0, "-", closed(0, 1),                                                            \
-    "ALG2: theta of the jump term s J u, s = theta r, that damps the odd-even velocity modes the strain rate cannot see and leaves linear (rigid) motion alone (docs/rheology.md)") \
+  X(double, alg2_stabilisation, 1.0, "-", closed(0, 100),                                                            \
+    "ALG2: theta of the jump term s J u, s = theta r, that damps the odd-even velocity modes the strain rate cannot see and leaves linear (rigid) motion alone; above 1 it also slows the sheared rows' breakup (docs/rheology.md, \"Session 23\")") \
   X(std::string, viscosity_rate, "lagged", "-", one_of("lagged|extrapolated"),                                      \
     "shear rate of the rheology stage: of u^n (lagged) or of u^n + (dt/dt_prev)(u^n - u^(n-1)) (docs/method.md, \"Viscosity at the new velocity\")") \
   X(int, viscosity_passes, 1, "-", closed(1, 50),                                                                   \
