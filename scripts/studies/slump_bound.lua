@@ -23,10 +23,16 @@
 --    the hydrostatic rho g (h - z) of the particle's column (h the column's highest particle + l0/2,
 --    columns of 1.5 l0), summed over the fluid and over its bottom layer (z < l0), and the share
 --    of fluid particles on the free surface (p = 0).
+-- 3. With --set run=: the law's own creep, a thin film (scc.thin_film) of Eqs. 4-7 with theta = 0
+--    and the engine's Eq. 18 started from the run's deposit at `from` (3.5 s, the cone clear) and
+--    advanced to the run's last frame, against the run: the spread and the rms radius about the
+--    plate centre. Options: from (s), film_dt (5e-4 s), film_passes (6), later (s, 0: the film
+--    that much further on).
 local scc = require "scc"
 local slump = require "scc.slump"
 local lbox = require "scc.lbox"
 local seg = require "scc.segregation"
+local tf = require "scc.thin_film"
 
 local g = 9.81
 print("Static bound (shallow layer, inertia-free) on the slump flow of the 5.5 L cone: spread SF and centre height H (mm)")
@@ -53,6 +59,28 @@ for series = 1, 2 do
     m.water_cohesion, m.friction_angle, m.contact_angle, slip.tau_sy))
 end
 print("EN 206 slump-flow class SF1 starts at 550 mm.")
+
+-- The law's own creep (with --set run=): the VGM law of Eqs. 4-7 with the contact angle decayed
+-- away (theta = 0: the least stiff the law can be, so the most it can creep) and Eq. 18's slip as
+-- the engine regularises it (docs/method.md, step 5), as an axisymmetric thin film
+-- (scripts/scc/thin_film.lua) started from the run's deposit at `from` s (annuli of l0 about the
+-- plate centre, each with the particles' volume l0^3) and advanced to the run's last frame.
+local function vgm_film(m, slip, h, dr)
+  local C, t, gf, eta = m.water_cohesion, math.tan(m.friction_angle), m.yield_shear_rate, m.basic_viscosity
+  local function rate(tau, sn)
+    local ty = C + sn * t
+    if tau < ty then return tau * gf / ty end
+    if tau < ty + eta * gf then return gf end
+    return (tau - ty) / eta
+  end
+  local vc = 1e-4  -- m/s, the engine's regularisation of Eq. 18
+  local function slip_speed(tb)
+    if tb <= slip.tau_sy + slip.eta_s * vc then return tb / (slip.eta_s + slip.tau_sy / vc) end
+    return (tb - slip.tau_sy) / slip.eta_s
+  end
+  return tf.new{ dr = dr, h = h, density = m.density, shear_rate = rate, slip = slip_speed,
+                 dt_max = scc.param("film_dt", 5e-4), passes = scc.param("film_passes", 6) }
+end
 
 local run = scc.param("run", "")
 if run ~= "" then
@@ -94,4 +122,57 @@ if run ~= "" then
     1e3 * bounds[series]["decayed"][2], 1e3 * bounds[series]["sigma_n = 0"][2], 1e3 * (zmax + 0.5 * l0), (zmax + 0.5 * l0) / l0))
   print(("  sigma_n / hydrostatic: %.3f over the fluid, %.3f over its bottom layer; %.0f %% of the fluid on the free surface (p = 0)"):format(
     s_all / h_all, s_bed / math.max(h_bed, 1e-300), 100 * surface / fluid))
+  -- The law's creep from `from` s to the last frame, against the run's.
+  local from = scc.param("from", 3.5)
+  local first
+  for _, file in ipairs(files) do
+    local fr = scc.read_frame(file, { "position", "kind" })
+    if fr.time >= from - 1e-9 then first = fr break end
+  end
+  if not first then error("slump_bound: no frame at or after from = " .. from .. " s") end
+  local c = 0.4  -- the plate centre (scc.slump: a 0.8 m plate)
+  local function extent_and_profile(fr)
+    local p, kd = fr.fields.position, fr.fields.kind
+    local a0, a1, b0, b1 = math.huge, -math.huge, math.huge, -math.huge
+    local count = {}
+    for i = 1, fr.count do
+      if kd[i] == 0 then
+        local x, y = p[3 * i - 2], p[3 * i - 1]
+        a0, a1, b0, b1 = math.min(a0, x), math.max(a1, x), math.min(b0, y), math.max(b1, y)
+        local k = math.floor(math.sqrt((x - c) ^ 2 + (y - c) ^ 2) / l0) + 1
+        count[k] = (count[k] or 0) + 1
+      end
+    end
+    local r2, nf = 0, 0
+    for i = 1, fr.count do
+      if kd[i] == 0 then r2, nf = r2 + (p[3 * i - 2] - c) ^ 2 + (p[3 * i - 1] - c) ^ 2, nf + 1 end
+    end
+    local h, kmax = {}, 0
+    for k in pairs(count) do kmax = math.max(kmax, k) end
+    for k = 1, kmax do h[k] = (count[k] or 0) * l0 ^ 3 / (math.pi * l0 ^ 2 * (k ^ 2 - (k - 1) ^ 2)) end
+    return ((a1 - a0) + (b1 - b0)) / 2 + l0, h, math.sqrt(r2 / nf)
+  end
+  local sf0, h0, rms0 = extent_and_profile(first)
+  local _, _, rms1 = extent_and_profile(scc.read_frame(files[#files], { "position", "kind" }))
+  local m2, slip = lbox.paper_concrete(series)
+  -- Cells of l0 / 4 (each annulus's mean height on its four), the front where h falls below l0 / 20.
+  local sub, h_min = 4, 0.05 * l0
+  local hf = {}
+  for k = 1, #h0 do for _ = 1, sub do hf[#hf + 1] = h0[k] end end
+  local film = vgm_film(m2, slip, hf, l0 / sub)
+  local front0, frms0 = 2 * film:front(h_min), film:rms_radius()
+  film:advance(f.time - first.time)
+  local front1, frms1 = 2 * film:front(h_min), film:rms_radius()
+  print(("  from t = %.2f s to %.2f s: the run's SF %.0f -> %.0f mm (%+.0f mm); the law alone (thin film, theta = 0, from the run's profile)"
+    .. " %.0f -> %.0f mm (%+.0f mm)"):format(first.time, f.time, 1e3 * sf0, 1e3 * sf, 1e3 * (sf - sf0), 1e3 * front0, 1e3 * front1,
+    1e3 * (front1 - front0)))
+  print(("  rms radius: the run's %.1f -> %.1f mm (%+.1f mm), the law's %.1f -> %.1f mm (%+.1f mm)"):format(1e3 * rms0, 1e3 * rms1,
+    1e3 * (rms1 - rms0), 1e3 * frms0, 1e3 * frms1, 1e3 * (frms1 - frms0)))
+  -- --set later=T: the law alone T s further on (slow: minutes per 10 s of film at 10 mm).
+  local later = scc.param("later", 0)
+  if later > 0 then
+    film:advance(f.time - first.time + later)
+    print(("  the law alone %g s later: SF %.0f mm, rms radius %.1f mm (the yield-stress bound on the slip plate %.0f mm)"):format(later,
+      1e3 * 2 * film:front(h_min), 1e3 * film:rms_radius(), 1e3 * bounds[series]["decayed"][2]))
+  end
 end
