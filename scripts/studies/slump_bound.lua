@@ -130,7 +130,18 @@ if run ~= "" then
     if fr.time >= from - 1e-9 then first = fr break end
   end
   if not first then error("slump_bound: no frame at or after from = " .. from .. " s") end
-  local c = 0.4  -- the plate centre (scc.slump: a 0.8 m plate)
+  -- The plate centre: the centroid of the concrete in the cone, the run's first frame.
+  local cx, cy
+  do
+    local f0 = scc.read_frame(files[1], { "position", "kind" })
+    local sx, sy, nf = 0, 0, 0
+    for i = 1, f0.count do
+      if f0.fields.kind[i] == 0 then
+        sx, sy, nf = sx + f0.fields.position[3 * i - 2], sy + f0.fields.position[3 * i - 1], nf + 1
+      end
+    end
+    cx, cy = sx / nf, sy / nf
+  end
   local function extent_and_profile(fr)
     local p, kd = fr.fields.position, fr.fields.kind
     local a0, a1, b0, b1 = math.huge, -math.huge, math.huge, -math.huge
@@ -139,13 +150,13 @@ if run ~= "" then
       if kd[i] == 0 then
         local x, y = p[3 * i - 2], p[3 * i - 1]
         a0, a1, b0, b1 = math.min(a0, x), math.max(a1, x), math.min(b0, y), math.max(b1, y)
-        local k = math.floor(math.sqrt((x - c) ^ 2 + (y - c) ^ 2) / l0) + 1
+        local k = math.floor(math.sqrt((x - cx) ^ 2 + (y - cy) ^ 2) / l0) + 1
         count[k] = (count[k] or 0) + 1
       end
     end
     local r2, nf = 0, 0
     for i = 1, fr.count do
-      if kd[i] == 0 then r2, nf = r2 + (p[3 * i - 2] - c) ^ 2 + (p[3 * i - 1] - c) ^ 2, nf + 1 end
+      if kd[i] == 0 then r2, nf = r2 + (p[3 * i - 2] - cx) ^ 2 + (p[3 * i - 1] - cy) ^ 2, nf + 1 end
     end
     local h, kmax = {}, 0
     for k in pairs(count) do kmax = math.max(kmax, k) end
