@@ -98,30 +98,25 @@ function M.static_spread(opts)
     if h <= h0 then return material(h) end
     return f0 + (h * h - h0 * h0) / (2 * b)
   end
-  local function height(R)  -- f(H) = R, f increasing
+  -- x >= 0 with F(x) = target, F increasing from F(0) <= target: bracketed by doubling, bisected.
+  local function invert(F, target, passes)
     local lo, hi = 0, 1
-    while f(hi) < R do hi = 2 * hi end
-    for _ = 1, 200 do
+    while F(hi) < target do hi = 2 * hi end
+    for _ = 1, passes do
       local m = 0.5 * (lo + hi)
-      if f(m) < R then lo = m else hi = m end
+      if F(m) < target then lo = m else hi = m end
     end
     return 0.5 * (lo + hi)
   end
-  local function volume(R)  -- Simpson's rule over h
-    local H, n, sum = height(R), 4000, 0
+  local function volume(R)  -- Simpson's rule over h, up to H with f(H) = R
+    local H, n, sum = invert(f, R, 200), 4000, 0
     for k = 0, n do
       local w = (k == 0 or k == n) and 1 or (k % 2 == 1 and 4 or 2)
       sum = sum + w * (R - f(H * k / n)) ^ 2
     end
     return math.pi * sum * H / (3 * n), H
   end
-  local lo, hi = 0, 1
-  while volume(hi) < V do hi = 2 * hi end
-  for _ = 1, 100 do
-    local m = 0.5 * (lo + hi)
-    if volume(m) < V then lo = m else hi = m end
-  end
-  local R = 0.5 * (lo + hi)
+  local R = invert(function(x) return (volume(x)) end, V, 100)
   local _, H = volume(R)
   return 2 * R, H
 end

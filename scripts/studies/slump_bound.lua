@@ -86,23 +86,52 @@ local run = scc.param("run", "")
 if run ~= "" then
   local series = scc.param("series", 1)
   local l0 = scc.param("spacing", 0.02)
-  local m = lbox.paper_concrete(series)
+  local m, slip = lbox.paper_concrete(series)
   local files = seg.frame_files(run)
   if #files == 0 then error("slump_bound: " .. run .. " holds no frames") end
+  -- The plate centre: the centroid of the concrete in the cone, the run's first frame.
+  local cx, cy
+  do
+    local f0 = scc.read_frame(files[1], { "position", "kind" })
+    local sx, sy, nf = 0, 0, 0
+    for i = 1, f0.count do
+      if f0.fields.kind[i] == 0 then
+        sx, sy, nf = sx + f0.fields.position[3 * i - 2], sy + f0.fields.position[3 * i - 1], nf + 1
+      end
+    end
+    cx, cy = sx / nf, sy / nf
+  end
+  -- A frame's spread (as slump.spread: extents along x and y, centres + l0), its radial profile
+  -- (annuli of l0 about the centre, each particle l0^3) and its rms radius about the centre.
+  local function extent_and_profile(fr)
+    local p, kd = fr.fields.position, fr.fields.kind
+    local a0, a1, b0, b1 = math.huge, -math.huge, math.huge, -math.huge
+    local count, r2, nf = {}, 0, 0
+    for i = 1, fr.count do
+      if kd[i] == 0 then
+        local x, y = p[3 * i - 2], p[3 * i - 1]
+        a0, a1, b0, b1 = math.min(a0, x), math.max(a1, x), math.min(b0, y), math.max(b1, y)
+        local d2 = (x - cx) ^ 2 + (y - cy) ^ 2
+        local k = math.floor(math.sqrt(d2) / l0) + 1
+        count[k] = (count[k] or 0) + 1
+        r2, nf = r2 + d2, nf + 1
+      end
+    end
+    local h, kmax = {}, 0
+    for k in pairs(count) do kmax = math.max(kmax, k) end
+    for k = 1, kmax do h[k] = (count[k] or 0) * l0 ^ 3 / (math.pi * l0 ^ 2 * (k ^ 2 - (k - 1) ^ 2)) end
+    return ((a1 - a0) + (b1 - b0)) / 2 + l0, h, math.sqrt(r2 / nf), nf
+  end
   local f = scc.read_frame(files[#files], { "position", "kind", "pressure", "normal_stress" })
+  local sf, _, rms1, fluid = extent_and_profile(f)
   local pos, kind, pr, sn = f.fields.position, f.fields.kind, f.fields.pressure, f.fields.normal_stress
   local cell = 1.5 * l0
   local top = {}
   local function key(i) return math.floor(pos[3 * i - 2] / cell) .. ":" .. math.floor(pos[3 * i - 1] / cell) end
-  local x0, x1, y0, y1 = math.huge, -math.huge, math.huge, -math.huge
-  local fluid = 0
   for i = 1, f.count do
     if kind[i] == 0 then
-      fluid = fluid + 1
       local k = key(i)
       top[k] = math.max(top[k] or -math.huge, pos[3 * i])
-      x0, x1 = math.min(x0, pos[3 * i - 2]), math.max(x1, pos[3 * i - 2])
-      y0, y1 = math.min(y0, pos[3 * i - 1]), math.max(y1, pos[3 * i - 1])
     end
   end
   local s_all, h_all, s_bed, h_bed, surface, zmax = 0, 0, 0, 0, 0, 0
@@ -116,7 +145,6 @@ if run ~= "" then
       zmax = math.max(zmax, z)
     end
   end
-  local sf = ((x1 - x0) + (y1 - y0)) / 2 + l0
   print(("run %s, last frame t = %.2f s: %d fluid particles of %.0f mm, concrete No. %d"):format(run, f.time, fluid, 1e3 * l0, series))
   print(("  spread %.0f mm (bound on the slip plate: decayed %.0f mm, sigma_n = 0 %.0f mm); thickest column %.0f mm (%.1f particles)"):format(1e3 * sf,
     1e3 * bounds[series]["decayed"][2], 1e3 * bounds[series]["sigma_n = 0"][2], 1e3 * (zmax + 0.5 * l0), (zmax + 0.5 * l0) / l0))
@@ -130,47 +158,12 @@ if run ~= "" then
     if fr.time >= from - 1e-9 then first = fr break end
   end
   if not first then error("slump_bound: no frame at or after from = " .. from .. " s") end
-  -- The plate centre: the centroid of the concrete in the cone, the run's first frame.
-  local cx, cy
-  do
-    local f0 = scc.read_frame(files[1], { "position", "kind" })
-    local sx, sy, nf = 0, 0, 0
-    for i = 1, f0.count do
-      if f0.fields.kind[i] == 0 then
-        sx, sy, nf = sx + f0.fields.position[3 * i - 2], sy + f0.fields.position[3 * i - 1], nf + 1
-      end
-    end
-    cx, cy = sx / nf, sy / nf
-  end
-  local function extent_and_profile(fr)
-    local p, kd = fr.fields.position, fr.fields.kind
-    local a0, a1, b0, b1 = math.huge, -math.huge, math.huge, -math.huge
-    local count = {}
-    for i = 1, fr.count do
-      if kd[i] == 0 then
-        local x, y = p[3 * i - 2], p[3 * i - 1]
-        a0, a1, b0, b1 = math.min(a0, x), math.max(a1, x), math.min(b0, y), math.max(b1, y)
-        local k = math.floor(math.sqrt((x - cx) ^ 2 + (y - cy) ^ 2) / l0) + 1
-        count[k] = (count[k] or 0) + 1
-      end
-    end
-    local r2, nf = 0, 0
-    for i = 1, fr.count do
-      if kd[i] == 0 then r2, nf = r2 + (p[3 * i - 2] - cx) ^ 2 + (p[3 * i - 1] - cy) ^ 2, nf + 1 end
-    end
-    local h, kmax = {}, 0
-    for k in pairs(count) do kmax = math.max(kmax, k) end
-    for k = 1, kmax do h[k] = (count[k] or 0) * l0 ^ 3 / (math.pi * l0 ^ 2 * (k ^ 2 - (k - 1) ^ 2)) end
-    return ((a1 - a0) + (b1 - b0)) / 2 + l0, h, math.sqrt(r2 / nf)
-  end
   local sf0, h0, rms0 = extent_and_profile(first)
-  local _, _, rms1 = extent_and_profile(scc.read_frame(files[#files], { "position", "kind" }))
-  local m2, slip = lbox.paper_concrete(series)
   -- Cells of l0 / 4 (each annulus's mean height on its four), the front where h falls below l0 / 20.
   local sub, h_min = 4, 0.05 * l0
   local hf = {}
   for k = 1, #h0 do for _ = 1, sub do hf[#hf + 1] = h0[k] end end
-  local film = vgm_film(m2, slip, hf, l0 / sub)
+  local film = vgm_film(m, slip, hf, l0 / sub)
   local front0, frms0 = 2 * film:front(h_min), film:rms_radius()
   film:advance(f.time - first.time)
   local front1, frms1 = 2 * film:front(h_min), film:rms_radius()
