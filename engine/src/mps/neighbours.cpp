@@ -12,6 +12,21 @@
 namespace scc::mps {
 
 namespace {
+// std::merge without a branch on the comparison (the two runs interleave at random, so that branch
+// mispredicts about every second element: half of the build's time in perf before).
+void merge_branchless(const std::uint64_t* a, const std::uint64_t* ae, const std::uint64_t* b, const std::uint64_t* be,
+                      std::uint64_t* out) {
+  while (a < ae && b < be) {
+    const std::uint64_t x = *a, y = *b;
+    const bool take_b = y < x;
+    *out++ = take_b ? y : x;
+    a += !take_b;
+    b += take_b;
+  }
+  while (a < ae) *out++ = *a++;
+  while (b < be) *out++ = *b++;
+}
+
 // Sorts v by merging its ascending runs pairwise (natural merge sort), or by insertion when it is
 // nearly sorted. A particle's candidates come
 // cell by cell, each cell's in index order, so a list is a series of ascending runs: this costs
@@ -42,7 +57,7 @@ void sort_runs(std::vector<std::uint64_t>& v, std::vector<std::uint64_t>& scratc
     std::size_t out = 0;
     for (std::size_t r = 0; r + 1 < runs.size(); r += 2) {
       const std::size_t a = runs[r], b = runs[r + 1], c = r + 2 < runs.size() ? runs[r + 2] : b;
-      std::merge(v.begin() + a, v.begin() + b, v.begin() + b, v.begin() + c, scratch.begin() + a);
+      merge_branchless(v.data() + a, v.data() + b, v.data() + b, v.data() + c, scratch.data() + a);
       runs[out++] = a;
       if (r + 2 >= runs.size()) break;
     }
@@ -53,8 +68,9 @@ void sort_runs(std::vector<std::uint64_t>& v, std::vector<std::uint64_t>& scratc
 }
 }  // namespace
 
-// The cell grid of a build: cells of half the radius (a 5 x 5 x 5 stencil tests about 40% fewer
-// candidates than cells of the radius and 3 x 3 x 3). Along a periodic axis it spans the period;
+// The cell grid of a build: cells of half the radius, so that the candidate cells of a tile (the
+// build's 2 x 2 x 2 cells, below) follow the sphere around it more closely than cells of the
+// radius would. Along a periodic axis it spans the period;
 // elsewhere the bounding box of the particles, its lower corner moved down to a multiple of the
 // cell size, so that a cell's bounds do not move from one build to the next as the box changes:
 // particles renumbered in cell order (cell_order) keep finding their candidates in ascending runs
@@ -153,7 +169,6 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
   const Grid grid(pos, query, target, radius, domain);
   const int* dims = grid.dims;
   const double* cell = grid.cell;
-  const Vec3& lo = grid.lo;
   const long ncell = grid.cells();
   cell_of_.assign(n, -1);
   cell_start_.assign(ncell + 1, 0);
@@ -172,82 +187,53 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
   }
 
   constexpr int reach = Grid::reach;
+  constexpr int T = kTile;
   const double r2 = radius * radius;
-  // Visit the 125 (or fewer) cells around particle i; f(j, |r_ij|^2) for each target j within radius.
-  auto visit = [&](std::size_t i, auto&& f) {
-    const Vec3& p = pos[i];
-    int c0[3];
-    for (int k = 0; k < 3; ++k) c0[k] = static_cast<int>(std::floor((p[k] - lo[k]) / cell[k]));
-    int range[3][2];
-    for (int k = 0; k < 3; ++k) {
-      range[k][0] = c0[k] - reach;
-      range[k][1] = c0[k] + reach;
-      if (domain.periodic[k] && dims[k] < 2 * reach + 1) { range[k][0] = 0; range[k][1] = dims[k] - 1; }
-    }
-    // Squared distance from p to cell cc along axis k, its box widened by a billionth of a cell
-    // (more than any rounding of the cell assignment); 0 along periodic axes. A cell farther than
-    // the radius holds no pair: at the stencil's corners and edges a third of the 125 cells.
-    auto gap2 = [&](int k, int cc) {
-      if (domain.periodic[k]) return 0.0;
-      const double a = lo[k] + cc * cell[k] - 1e-9 * cell[k], b = lo[k] + (cc + 1) * cell[k] + 1e-9 * cell[k];
-      const double g = std::max({0.0, a - p[k], p[k] - b});
-      return g * g;
-    };
-    for (int cz = range[2][0]; cz <= range[2][1]; ++cz) {
-      int z = cz;
-      if (domain.periodic[2] && dims[2] >= 2 * reach + 1) z = (z % dims[2] + dims[2]) % dims[2];
-      else if (z < 0 || z >= dims[2]) continue;
-      const double gz = gap2(2, cz);
-      if (gz >= r2) continue;
-      for (int cy = range[1][0]; cy <= range[1][1]; ++cy) {
-        int y = cy;
-        if (domain.periodic[1] && dims[1] >= 2 * reach + 1) y = (y % dims[1] + dims[1]) % dims[1];
-        else if (y < 0 || y >= dims[1]) continue;
-        const double gzy = gz + gap2(1, cy);
-        if (gzy >= r2) continue;
-        const long row = (long(z) * dims[1] + y) * dims[0];
-        if (!domain.periodic[0]) {
-          // The cells of this row within reach are a run cx = xa .. xb (the gap grows away from
-          // the particle's own cell), whose particles lie contiguous in sorted_: one loop over
-          // them instead of one per cell (the same pairs in the same order, less loop overhead;
-          // no gain was measurable on its own, docs/benchmarks.md session 13).
-          int xa = std::max(range[0][0], 0), xb = std::min(range[0][1], dims[0] - 1);
-          while (xa <= xb && gzy + gap2(0, xa) >= r2) ++xa;
-          while (xb >= xa && gzy + gap2(0, xb) >= r2) --xb;
-          if (xa > xb) continue;
-          for (std::int32_t s = cell_start_[row + xa]; s < cell_start_[row + xb + 1]; ++s) {
-            const std::int32_t j = sorted_[s];
-            if (std::size_t(j) == i) continue;
-            const double d2 = domain.delta(p, pos[j]).squaredNorm();
-            if (d2 < r2) f(j, d2);
-          }
-          continue;
-        }
-        for (int cx = range[0][0]; cx <= range[0][1]; ++cx) {
-          int x = cx;
-          if (domain.periodic[0] && dims[0] >= 2 * reach + 1) x = (x % dims[0] + dims[0]) % dims[0];
-          else if (x < 0 || x >= dims[0]) continue;
-          if (gzy + gap2(0, cx) >= r2) continue;
-          const long c = row + x;
-          for (std::int32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
-            const std::int32_t j = sorted_[s];
-            if (std::size_t(j) == i) continue;
-            const double d2 = domain.delta(p, pos[j]).squaredNorm();
-            if (d2 < r2) f(j, d2);
-          }
-        }
-      }
-    }
+  const bool periodic_any = domain.any_periodic();
+  // Tiles of T x T x T cells. The particles of one tile share one candidate set: every target in
+  // the cells within the radius of the tile's box, gathered once and sorted by index once, so that
+  // each particle's list comes out of one pass over it already in order, instead of each particle
+  // sorting its own candidates, which come cell by cell (some 60 runs to merge per particle in 3D):
+  // the 3D build 2-3.5 times faster on 1 thread (docs/benchmarks.md, session 24).
+  int tdims[3];
+  for (int k = 0; k < 3; ++k) tdims[k] = (dims[k] + T - 1) / T;
+  const long ntile = long(tdims[0]) * tdims[1] * tdims[2];
+  // The cells of axis k that a tile starting at cell a reaches, with the gap (squared distance) of
+  // each to the tile's box; along a periodic axis gap 0, the whole axis if the range would wrap
+  // onto itself.
+  struct Span {
+    int n = 0;
+    int cell[2 * reach + T + 1];
+    double gap2[2 * reach + T + 1];
   };
-
-  // Each thread takes a contiguous block of particles and appends their lists to its own buffer,
-  // which then holds them (start and count per particle, and the buffer's number in owner_; no
-  // copy into one array: that copy doubled the lists' memory, about 600 bytes per particle in 3D).
-  // The blocks are cut so that each holds the same number of lists to build, not of particles:
-  // a scene's particles come in runs of one kind (the L-box: 35k wall particles, then 24k fluid),
-  // and halves by index gave one thread every fluid list (the 10 mm L-box's build ran on one
-  // core). A second pass, if asked, gives lists to the `second` particles that turned up in a
-  // first-pass list, cut the same way.
+  auto span_of = [&](int k, int a) {
+    Span s;
+    if (domain.periodic[k]) {
+      if (dims[k] < 2 * reach + T) {
+        for (int c = 0; c < dims[k]; ++c) s.cell[s.n] = c, s.gap2[s.n++] = 0.0;
+      } else {
+        for (int c = a - reach; c <= a + T - 1 + reach; ++c)
+          s.cell[s.n] = (c % dims[k] + dims[k]) % dims[k], s.gap2[s.n++] = 0.0;
+      }
+      return s;
+    }
+    for (int c = std::max(a - reach, 0); c <= std::min(a + T - 1 + reach, dims[k] - 1); ++c) {
+      // Cells apart by m whole cells from the tile's box; the gap shortened by a billionth of a
+      // cell (more than any rounding of the cell assignment).
+      const int m = std::max({0, c - (a + T), a - (c + 1)});
+      const double g = std::max(0.0, (m - 1e-9) * cell[k]);
+      s.cell[s.n] = c;
+      s.gap2[s.n++] = g * g;
+    }
+    return s;
+  };
+  // Each thread takes a contiguous block of tiles and appends their particles' lists to its own
+  // buffer, which then holds them (start and count per particle, and the buffer's number in
+  // owner_; no copy into one array: that copy doubled the lists' memory, about 600 bytes per
+  // particle in 3D). The blocks are cut so that each holds the same number of lists to build, not
+  // of tiles or particles (a scene's particles come in runs of one kind, and halves by index had
+  // given one thread every fluid list). A second pass, if asked, gives lists to the `second`
+  // particles that turned up in a first-pass list, cut the same way.
   int nthreads = 1;
 #ifdef _OPENMP
   nthreads = omp_get_max_threads();
@@ -268,56 +254,139 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
   } else {
     near_buf_.clear();
   }
-  std::vector<std::size_t> cut(nthreads + 1, n);
+  std::vector<std::int32_t> tile_start(ntile + 1), members;
+  std::vector<long> cut(nthreads + 1, ntile);
   auto pass = [&](const std::uint8_t* mask) {
-    // cut[t] .. cut[t + 1]: thread t's block, each with about the same number of masked particles.
-    std::size_t total = 0;
-    for (std::size_t i = 0; i < n; ++i) total += mask[i] != 0;
-    cut[0] = 0;
-    std::size_t seen = 0;
-    int t_next = 1;
-    for (std::size_t i = 0; i < n && t_next < nthreads; ++i) {
-      seen += mask[i] != 0;
-      while (t_next < nthreads && seen * nthreads >= total * t_next) cut[t_next++] = i + 1;
+    // The masked particles by tile, in index order within a tile.
+    auto tile_of = [&](std::size_t i) {
+      return (long(grid.coord(pos[i], 2) / T) * tdims[1] + grid.coord(pos[i], 1) / T) * tdims[0] +
+             grid.coord(pos[i], 0) / T;
+    };
+    std::fill(tile_start.begin(), tile_start.end(), 0);
+    std::vector<std::int32_t> tile_of_i(n, -1);
+    for (std::size_t i = 0; i < n; ++i)
+      if (mask[i]) {
+        const long t = tile_of(i);
+        tile_of_i[i] = static_cast<std::int32_t>(t);
+        ++tile_start[t + 1];
+      }
+    for (long t = 0; t < ntile; ++t) tile_start[t + 1] += tile_start[t];
+    const std::int32_t total = tile_start[ntile];
+    members.assign(total, 0);
+    {
+      std::vector<std::int32_t> fill(tile_start.begin(), tile_start.end() - 1);
+      for (std::size_t i = 0; i < n; ++i)
+        if (tile_of_i[i] >= 0) members[fill[tile_of_i[i]]++] = static_cast<std::int32_t>(i);
     }
-    for (; t_next <= nthreads; ++t_next) cut[t_next] = n;
+    // cut[t] .. cut[t + 1]: thread t's tiles, each block with about the same number of members.
+    cut[0] = 0;
+    int t_next = 1;
+    for (long t = 0; t < ntile && t_next < nthreads; ++t)
+      while (t_next < nthreads && long(tile_start[t + 1]) * nthreads >= long(total) * t_next) cut[t_next++] = t + 1;
+    for (; t_next <= nthreads; ++t_next) cut[t_next] = ntile;
 #pragma omp parallel num_threads(nthreads)
     {
-      int t = 0;
+      int th = 0;
 #ifdef _OPENMP
-      t = omp_get_thread_num();
+      th = omp_get_thread_num();
 #endif
-      auto& b = buf[t];
-      // With sub-lists a pair is found as the key 2 j + (within near_radius): sorted by j as the
-      // indices are, and the distance is tested once (the sub-list had tested every pair again).
-      std::vector<std::uint64_t> keys, scratch;
+      auto& b = buf[th];
+      std::vector<std::uint64_t> cand, scratch;
       std::vector<std::size_t> runs;
-      for (std::size_t i = cut[t]; i < cut[t + 1]; ++i)
-        if (mask[i]) {
-          const std::size_t first = b.size();
-          owner_[i] = static_cast<std::uint8_t>(t);
-          if (with_near) {
-            keys.clear();
-            visit(i, [&](std::int32_t j, double d2) {
-              keys.push_back(2 * static_cast<std::uint64_t>(j) + (d2 < near2 ? 1 : 0));
-            });
-            // Sorted lists: CSR matrices need sorted columns; sums do not depend on the cell layout.
-            sort_runs(keys, scratch, runs);
-            auto& nb = near_buf_[t];
-            near_start_[i] = static_cast<std::int64_t>(nb.size());
-            for (const std::uint64_t k : keys) {
-              const auto j = static_cast<std::int32_t>(k >> 1);
-              b.push_back(j);
-              if (k & 1) nb.push_back(j);
+      std::vector<double> cx, cy, cz;
+      std::vector<std::int32_t> cj, out, out_near;
+      std::vector<double> dist2;
+      for (long t = cut[th]; t < cut[th + 1]; ++t) {
+        if (tile_start[t] == tile_start[t + 1]) continue;
+        const int tc[3] = {int(t % tdims[0]) * T, int((t / tdims[0]) % tdims[1]) * T, int(t / (long(tdims[0]) * tdims[1])) * T};
+        const Span sx = span_of(0, tc[0]), sy = span_of(1, tc[1]), sz = span_of(2, tc[2]);
+        cand.clear();
+        for (int a = 0; a < sz.n; ++a) {
+          for (int c = 0; c < sy.n; ++c) {
+            const double gzy = sz.gap2[a] + sy.gap2[c];
+            if (gzy >= r2) continue;
+            const long row = (long(sz.cell[a]) * dims[1] + sy.cell[c]) * dims[0];
+            if (!domain.periodic[0]) {
+              // The cells of this row within reach are a run (the gap grows away from the tile):
+              // their particles lie contiguous in sorted_.
+              int xa = 0, xb = sx.n - 1;
+              while (xa <= xb && gzy + sx.gap2[xa] >= r2) ++xa;
+              while (xb >= xa && gzy + sx.gap2[xb] >= r2) --xb;
+              if (xa > xb) continue;
+              for (std::int32_t s = cell_start_[row + sx.cell[xa]]; s < cell_start_[row + sx.cell[xb] + 1]; ++s)
+                cand.push_back(static_cast<std::uint64_t>(sorted_[s]));
+              continue;
             }
-            near_count_[i] = static_cast<std::int64_t>(nb.size()) - near_start_[i];
-          } else {
-            visit(i, [&](std::int32_t j, double) { b.push_back(j); });
-            std::sort(b.begin() + first, b.end());
+            for (int e = 0; e < sx.n; ++e)
+              for (std::int32_t s = cell_start_[row + sx.cell[e]]; s < cell_start_[row + sx.cell[e] + 1]; ++s)
+                cand.push_back(static_cast<std::uint64_t>(sorted_[s]));
           }
-          start[i] = static_cast<std::int64_t>(first);
-          count[i] = static_cast<std::int64_t>(b.size() - first);
         }
+        // Sorted lists: CSR matrices need sorted columns; sums do not depend on the cell layout.
+        sort_runs(cand, scratch, runs);
+        const std::size_t m = cand.size();
+        cx.resize(m);
+        cy.resize(m);
+        cz.resize(m);
+        cj.resize(m);
+        out.resize(m);
+        out_near.resize(m);
+        dist2.resize(m);
+        for (std::size_t k = 0; k < m; ++k) {
+          cj[k] = static_cast<std::int32_t>(cand[k]);
+          const Vec3& q = pos[cand[k]];
+          cx[k] = q[0];
+          cy[k] = q[1];
+          cz[k] = q[2];
+        }
+        for (std::int32_t s = tile_start[t]; s < tile_start[t + 1]; ++s) {
+          const std::size_t i = static_cast<std::size_t>(members[s]);
+          const Vec3& p = pos[i];
+          owner_[i] = static_cast<std::uint8_t>(th);
+          // The distances in one loop the compiler vectorises; then every candidate is written
+          // and the write kept where it is within the radius (no branch: a fifth of the candidates
+          // are taken, a branch on it mispredicts).
+          if (!periodic_any) {
+            const double px = p[0], py = p[1], pz = p[2];
+            for (std::size_t k = 0; k < m; ++k) {
+              const double dx = cx[k] - px, dy = cy[k] - py, dz = cz[k] - pz;
+              dist2[k] = dx * dx + dy * dy + dz * dz;
+            }
+          } else {
+            for (std::size_t k = 0; k < m; ++k) dist2[k] = domain.delta(p, Vec3(cx[k], cy[k], cz[k])).squaredNorm();
+          }
+          std::size_t c = 0, cn = 0;
+          for (std::size_t k = 0; k < m; ++k) {
+            const std::int32_t j = cj[k];
+            out[c] = j;
+            c += dist2[k] < r2;
+          }
+          if (with_near)
+            for (std::size_t k = 0; k < m; ++k) {
+              out_near[cn] = cj[k];
+              cn += dist2[k] < near2;
+            }
+          // i itself (a target) is in both at distance 0.
+          auto drop_self = [&](std::vector<std::int32_t>& v, std::size_t& len) {
+            auto it = std::lower_bound(v.begin(), v.begin() + len, static_cast<std::int32_t>(i));
+            if (it != v.begin() + len && *it == static_cast<std::int32_t>(i)) {
+              std::copy(it + 1, v.begin() + len, it);
+              --len;
+            }
+          };
+          drop_self(out, c);
+          start[i] = static_cast<std::int64_t>(b.size());
+          count[i] = static_cast<std::int64_t>(c);
+          b.insert(b.end(), out.begin(), out.begin() + c);
+          if (with_near) {
+            drop_self(out_near, cn);
+            auto& nb = near_buf_[th];
+            near_start_[i] = static_cast<std::int64_t>(nb.size());
+            near_count_[i] = static_cast<std::int64_t>(cn);
+            nb.insert(nb.end(), out_near.begin(), out_near.begin() + cn);
+          }
+        }
+      }
     }
   };
   for (auto& b : buf) b.clear();

@@ -87,15 +87,21 @@ TEST_CASE("neighbour search equals brute force, with and without periodic axis")
     query[i] = i % 3 != 0;
     target[i] = i % 5 != 0;
   }
-  for (bool periodic : {false, true}) {
+  // 0: no periodic axis; 1: x periodic, many cells long; 2: z periodic and shorter than a tile's
+  // reach (5 cells: every cell of that axis is a candidate once).
+  for (int periodic : {0, 1, 2}) {
     CAPTURE(periodic);
     Domain dom;
-    if (periodic) {
+    if (periodic == 1) {
       dom.periodic[0] = true;
       dom.lo = Vec3(0, 0, 0);
       dom.hi = Vec3(1, 0, 0);
+    } else if (periodic == 2) {
+      dom.periodic[2] = true;
+      dom.lo = Vec3(0, 0, 0);
+      dom.hi = Vec3(0, 0, 0.3);
     }
-    const double r = 0.09, r_near = 0.05;
+    const double r = periodic == 2 ? 0.12 : 0.09, r_near = 0.05;
     NeighbourList nl;
     nl.build(pos, query, target, r, dom, {}, r_near);
     std::size_t total = 0, total_near = 0;

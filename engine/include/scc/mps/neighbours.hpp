@@ -56,6 +56,8 @@ class NeighbourList {
                          const Domain& domain);
 
  private:
+  // The build's unit of work: T x T x T cells whose particles share one sorted candidate set.
+  static constexpr int kTile = 2;
   struct Grid {
     static constexpr int reach = 2;  // cells of radius / reach, a (2 reach + 1)^3 stencil
     Vec3 lo;
