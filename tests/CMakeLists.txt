@@ -119,6 +119,8 @@ set_tests_properties(validation.bingham_poiseuille_alg2 PROPERTIES LABELS valida
 # Benchmarks: built, never run by ctest (docs/benchmarks.md says how to run them).
 add_executable(bench_solver ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_solver.cpp)
 target_link_libraries(bench_solver PRIVATE scc::engine scc_build_flags)
+add_executable(bench_neighbours ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_neighbours.cpp)
+target_link_libraries(bench_neighbours PRIVATE scc::engine scc_build_flags)
 
 # docs/scripting.md's tables of scc.scene{} and scene:run{} keys are generated from the parameter
 # registry (scc.parameters()); this fails when they differ. Regenerate:

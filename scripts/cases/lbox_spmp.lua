@@ -73,6 +73,11 @@ local result = scene:run{
              } },
 }
 local h = lbox.heights(scene, info)
+-- m -> mm, "--" for a value that is not there (nil or nan)
+local function mm(x, fmt)
+  if x == nil or x ~= x then return "--" end
+  return string.format(fmt or "%.1f", x * 1000)
+end
 if result.stop_reason == "steady" then
   print(string.format("flow stopped at t = %.2f s (front and heights below %.3g m/s over %.3g s); run ended at %.2f s",
                       result.steady_since, rest_speed, rest_window, result.time))
@@ -84,13 +89,14 @@ elseif rule == "still" then
                       result.time, w))
 else
   local r = result.steady_rates or {}
-  r = { r[1], r[2], r[3], r[4], r[5] }
-  for k = 1, 5 do r[k] = r[k] or 0 / 0 end  -- nan: the run ended before a full window
-  print(string.format("flow NOT stopped by t_end = %.2f s: rates over the last %.3g s [mm/s] I %.2f II %.2f III %.2f IV %.2f front %.2f",
-                      result.time, rest_window, r[1] * 1000, r[2] * 1000, r[3] * 1000, r[4] * 1000, r[5] * 1000))
+  -- "--": the run ended before a full window, or no concrete has reached that probe yet
+  print(string.format("flow NOT stopped by t_end = %.2f s: rates over the last %.3g s [mm/s] I %s II %s III %s IV %s front %s",
+                      result.time, rest_window, mm(r[1], "%.2f"), mm(r[2], "%.2f"), mm(r[3], "%.2f"), mm(r[4], "%.2f"),
+                      mm(r[5], "%.2f")))
 end
 print(string.format("%d steps; wall time %.1f s", result.steps, result.wall_time))
-print(string.format("heights [mm]  I %.1f  II %.1f  III %.1f  IV %.1f", h[1] * 1000, h[2] * 1000, h[3] * 1000, h[4] * 1000))
+print(string.format("heights [mm]  I %s  II %s  III %s  IV %s (--: no concrete at the probe)", mm(h[1]), mm(h[2]), mm(h[3]),
+                    mm(h[4])))
 print(string.format("front %.1f mm (the furthest particle along x)", scene:flow_front{ axis = "x", sign = 1 } * 1000))
 for _, z in ipairs(lbox.zones(scene, info)) do
   print(string.format("zone %s: height %.1f mm, particles upper %d lower %d", z.name, z.height * 1000, z.upper, z.lower))
