@@ -56,7 +56,9 @@ constexpr std::int32_t candidate = -2;  // Scene::Impl::plug_unyielded
 
 void Scene::Impl::mark_unyielded() {
   const long n = static_cast<long>(p.size());
-#pragma omp parallel for schedule(static)
+  // Dynamic: the fluid comes in one run of indices (walls first); halves by index left one
+  // thread idle (docs/benchmarks.md, sessions 13 and 24).
+#pragma omp parallel for schedule(dynamic, 256)
   for (long i = 0; i < n; ++i) {
     p.plug[i] = -1;
     if (p.kind[i] != ParticleKind::fluid || p.body[i] >= 0 || !plug_material[p.material[i]]) continue;
@@ -76,7 +78,7 @@ void Scene::Impl::mark_unyielded() {
   const double link2 = plug_link * plug_link * def.spacing * def.spacing;
   std::vector<std::uint8_t> fill(p.size());
   for (int pass = 0; pass < pocket_passes; ++pass) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)
     for (long i = 0; i < n; ++i) {
       fill[i] = 0;
       if (p.plug[i] == candidate || p.kind[i] != ParticleKind::fluid || p.body[i] >= 0 || !plug_material[p.material[i]])

@@ -36,7 +36,9 @@ void Scene::Impl::compute_predictor() {
     std::vector<double>& p_pos = predictor_pressure;
     p_pos.resize(n);
     for (long i = 0; i < n; ++i) p_pos[i] = std::max(p.pressure[i], 0.0);
-#pragma omp parallel for schedule(static)
+    // Dynamic: a scene's fluid comes in one run of indices (walls first), and halves by index
+    // left one thread idle (docs/benchmarks.md, sessions 13 and 24).
+#pragma omp parallel for schedule(dynamic, 256)
     for (long i = 0; i < n; ++i) {
       if (p.kind[i] != ParticleKind::fluid) continue;
       Vec3 g = pressure_gradient(i, p.position, p_pos, p.body[i] < 0);
