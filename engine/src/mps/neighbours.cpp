@@ -1,6 +1,7 @@
 #include "scc/mps/neighbours.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #ifdef _OPENMP
@@ -255,7 +256,7 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
     near_buf_.clear();
   }
   std::vector<std::int32_t> tile_start(ntile + 1), members;
-  std::vector<long> cut(nthreads + 1, ntile);
+  std::vector<long> busy;
   auto pass = [&](const std::uint8_t* mask) {
     // The masked particles by tile, in index order within a tile.
     auto tile_of = [&](std::size_t i) {
@@ -278,12 +279,14 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
       for (std::size_t i = 0; i < n; ++i)
         if (tile_of_i[i] >= 0) members[fill[tile_of_i[i]]++] = static_cast<std::int32_t>(i);
     }
-    // cut[t] .. cut[t + 1]: thread t's tiles, each block with about the same number of members.
-    cut[0] = 0;
-    int t_next = 1;
-    for (long t = 0; t < ntile && t_next < nthreads; ++t)
-      while (t_next < nthreads && long(tile_start[t + 1]) * nthreads >= long(total) * t_next) cut[t_next++] = t + 1;
-    for (; t_next <= nthreads; ++t_next) cut[t_next] = ntile;
+    // The tiles that hold a list to build, handed out a few at a time: tiles differ in cost
+    // (candidates per member: a wall tile beside the dummy layers has more), and blocks of equal
+    // member counts left one thread waiting. Which thread builds a list decides only where it is
+    // stored, not what it holds.
+    busy.clear();
+    for (long t = 0; t < ntile; ++t)
+      if (tile_start[t] != tile_start[t + 1]) busy.push_back(t);
+    const long nbusy = static_cast<long>(busy.size());
 #pragma omp parallel num_threads(nthreads)
     {
       int th = 0;
@@ -296,8 +299,9 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
       std::vector<double> cx, cy, cz;
       std::vector<std::int32_t> cj, out, out_near;
       std::vector<double> dist2;
-      for (long t = cut[th]; t < cut[th + 1]; ++t) {
-        if (tile_start[t] == tile_start[t + 1]) continue;
+#pragma omp for schedule(dynamic, 8)
+      for (long q = 0; q < nbusy; ++q) {
+        const long t = busy[q];
         const int tc[3] = {int(t % tdims[0]) * T, int((t / tdims[0]) % tdims[1]) * T, int(t / (long(tdims[0]) * tdims[1])) * T};
         const Span sx = span_of(0, tc[0]), sy = span_of(1, tc[1]), sz = span_of(2, tc[2]);
         cand.clear();
@@ -392,11 +396,15 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
   for (auto& b : buf) b.clear();
   pass(query.data());
   if (!second.empty()) {
+    // On all threads (a pass over every first-pass pair); the flags are set by relaxed atomic
+    // stores of the same value.
     std::vector<std::uint8_t> more(n, 0);
-    for (std::size_t i = 0; i < n; ++i)
+    const long nl = static_cast<long>(n);
+#pragma omp parallel for schedule(dynamic, 256) num_threads(nthreads)
+    for (long i = 0; i < nl; ++i)
       if (query[i])
         for (const std::int32_t j : of(i))
-          if (second[j] && !query[j]) more[j] = 1;
+          if (second[j] && !query[j]) std::atomic_ref<std::uint8_t>(more[j]).store(1, std::memory_order_relaxed);
     pass(more.data());
   }
   pairs_ = 0;
@@ -404,16 +412,18 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
 }
 
 void NeighbourList::drop_targets(std::span<const std::uint8_t> drop) {
-  const std::size_t n = count_.size();
+  const long n = static_cast<long>(count_.size());
   ++generation_;
-  pairs_ = 0;
-  for (std::size_t i = 0; i < n; ++i) {
+  std::size_t pairs = 0;
+  // Each list on its own (a pass over every pair, run while the L-box gate lifts).
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : pairs)
+  for (long i = 0; i < n; ++i) {
     std::int32_t* list = buf_[owner_[i]].data() + start_[i];
     std::int64_t out = 0;
     for (std::int64_t k = 0; k < count_[i]; ++k)
       if (!drop[list[k]]) list[out++] = list[k];
     count_[i] = out;
-    pairs_ += static_cast<std::size_t>(out);
+    pairs += static_cast<std::size_t>(out);
     if (!near_buf_.empty()) {
       std::int32_t* nl = near_buf_[owner_[i]].data() + near_start_[i];
       std::int64_t nout = 0;
@@ -422,6 +432,7 @@ void NeighbourList::drop_targets(std::span<const std::uint8_t> drop) {
       near_count_[i] = nout;
     }
   }
+  pairs_ = pairs;
 }
 
 }  // namespace scc::mps
