@@ -336,6 +336,7 @@ struct Scene::Impl : State {
   void mark_unyielded();
   void project_plugs(double dt);
   double restraint_stress(std::size_t i, double dt);  // Eq. 17 term; advances restraint_strain
+  double diagonal_share(const solver::SparseMatrix& A) const;  // stages/viscosity.cpp
   int solve_viscosity(double dt, StepReport& rep);
   void compute_predictor();  // grad_old: the pressure predictor's grad p^n (stages/viscosity.cpp)
   // ALG2 (stages/yield_alg2.cpp): which materials it serves, and per particle the multiplier

@@ -56,6 +56,25 @@ void Scene::Impl::compute_predictor() {
 // free-slip and Murata walls stay out of the Laplacian, a Murata wall acting through its slip
 // stress (Eq. 18) on the first fluid row instead. No-slip bars act through the bar term of their
 // geometry (scc/mps/bar.hpp), not through their particles.
+// max over the rows of sum_{j != i} |a_ij| / a_ii (0 for an empty matrix; every diagonal > 0).
+double Scene::Impl::diagonal_share(const solver::SparseMatrix& A) const {
+  const long m = A.rows();
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  const double* val = A.valuePtr();
+  double worst = 0;
+#pragma omp parallel for schedule(static) reduction(max : worst)
+  for (long r = 0; r < m; ++r) {
+    double off = 0, diag = 0;
+    for (int e = outer[r]; e < outer[r + 1]; ++e) {
+      if (inner[e] == r) diag = val[e];
+      else off += std::abs(val[e]);
+    }
+    worst = std::max(worst, diag > 0 ? off / diag : 1.0);
+  }
+  return worst;
+}
+
 int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
   const double l0 = def.spacing;
   const double re = def.re_laplacian * l0;
@@ -190,7 +209,11 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
     for (long r = 0; r < m; ++r) group[r] = p.body[rows[r]];
   }
   solver.set_row_groups(std::move(group));
-  solver.set_coarse_cells(coarse_cells(rows));
+  // A diagonally dominant system (a thin fluid: rho/dt outweighs eta/l0^2, water's ratio is about
+  // 1e-4) has no smooth slow modes for the coarse space to take: Jacobi-CG meets the tolerance in
+  // a few iterations, and the two-level set-up (A Z, the coarse Cholesky) would cost more than the
+  // solve. Concrete's pre-yield rows make the ratio about 1 (0.97 at 10 mm).
+  solver.set_coarse_cells(diagonal_share(A) < def.coarse_dominance ? std::vector<int>{} : coarse_cells(rows));
   const auto res = solver.solve(A, B, X, "viscosity");
   rep.viscosity_iterations = res.iterations;
   rep.viscosity_residual = res.residual;

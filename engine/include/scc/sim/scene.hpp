@@ -75,6 +75,8 @@ namespace scc {
     "the two-level preconditioner serves systems of at least this many rows (below, its set-up costs more than it saves)") \
   X(int, coarse_max, 4000, "-", at_least(1),                                                                       \
     "the two-level preconditioner's cells grow beyond coarse_cell so that there are about this many at most (the coarse Cholesky's cost)") \
+  X(double, coarse_dominance, 0.5, "-", closed(0, 1),                                                             \
+    "the viscous step skips the two-level preconditioner when every row's off-diagonal sum is below this share of its diagonal (Jacobi-CG then needs a few iterations: water); 0: never skips") \
   X(bool, coarse_bodies, true, "-", any(),                                                                          \
     "two-level preconditioner: all rows of a rigid cluster in the coarse cell of its centre (false: each row in its own particle's cell)") \
   X(int, amg_reuse, 10, "-", at_least(1), "amg: solves that may share one multigrid hierarchy")                  \
