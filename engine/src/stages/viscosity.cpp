@@ -209,10 +209,11 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
     for (long r = 0; r < m; ++r) group[r] = p.body[rows[r]];
   }
   solver.set_row_groups(std::move(group));
-  // A diagonally dominant system (a thin fluid: rho/dt outweighs eta/l0^2, water's ratio is about
-  // 1e-4) has no smooth slow modes for the coarse space to take: Jacobi-CG meets the tolerance in
-  // a few iterations, and the two-level set-up (A Z, the coarse Cholesky) would cost more than the
-  // solve. Concrete's pre-yield rows make the ratio about 1 (0.97 at 10 mm).
+  // A diagonally dominant system (a thin fluid: rho/dt outweighs eta/l0^2) has no smooth slow
+  // modes for the coarse space to take: Jacobi-CG meets the tolerance in a few iterations, and
+  // the two-level set-up (A Z, the coarse Cholesky) would cost more than the solve. Measured
+  // (session 24): the 59k water dam break 8.4e-5; concrete No. 1's L-box 0.996 at 25 mm and
+  // 0.998 at 10 mm (its pre-yield rows), which keeps it.
   solver.set_coarse_cells(diagonal_share(A) < def.coarse_dominance ? std::vector<int>{} : coarse_cells(rows));
   const auto res = solver.solve(A, B, X, "viscosity");
   rep.viscosity_iterations = res.iterations;
