@@ -329,9 +329,21 @@ Blocks::Blocks(long rows) : rows_(rows), count_(1) {
 void Jacobi::setup(const CsrView& A, const Blocks& blocks) {
   inv_.assign(A.rows, 1.0);
   blocks.run([&](long r0, long r1, int) {
-    for (long i = r0; i < r1; ++i)
+    for (long i = r0; i < r1; ++i) {
+      // The engine's rows come with sorted columns: a binary search finds the diagonal (a scan
+      // of the whole row was 3 % of the dam break's step). An entry of column i found is the
+      // diagonal in any case; not found (a row not sorted, or no diagonal), the row is scanned.
+      const int* first = A.inner + A.outer[i];
+      const int* last = A.inner + A.outer[i + 1];
+      const int* at = std::lower_bound(first, last, static_cast<int>(i));
+      if (at != last && *at == i) {
+        const double d = A.values[at - A.inner];
+        if (d != 0) inv_[i] = 1.0 / d;
+        continue;
+      }
       for (int e = A.outer[i]; e < A.outer[i + 1]; ++e)
         if (A.inner[e] == i && A.values[e] != 0) inv_[i] = 1.0 / A.values[e];
+    }
   });
 }
 
