@@ -11,6 +11,5 @@ local scene, info = lbox.build({ name = "bingham", density = 2300, model = "bing
 local result = scene:run{ t_end = scc.param("t_end", 8), stop = "rest", rest_energy = 1e-6, rest_min_time = 3,
                           output = scc.output_dir("lbox_bingham.h5"), every = 0.25, case_name = "lbox_bingham" }
 local h = lbox.heights(scene, info)
-print(string.format("t = %.2f s (%s), %d steps, wall %.1f s; heights [mm] I %.1f II %.1f III %.1f IV %.1f",
-                    result.time, result.stop_reason, result.steps, result.wall_time, h[1] * 1000, h[2] * 1000,
-                    h[3] * 1000, h[4] * 1000))
+print(string.format("t = %.2f s (%s), %d steps, wall %.1f s; heights [mm] %s", result.time, result.stop_reason,
+                    result.steps, result.wall_time, lbox.heights_text(h)))

@@ -95,7 +95,7 @@ if result.steps > 0 then
                       result.viscosity_iterations, result.pressure_iterations))
 end
 local h = lbox.heights(scene, info)
-print(string.format("heights [mm]  I %.1f  II %.1f  III %.1f  IV %.1f", h[1] * 1000, h[2] * 1000, h[3] * 1000, h[4] * 1000))
+print("heights [mm]  " .. lbox.heights_text(h))
 local zones = seg.zones(seg.particles(scene, 3), seg.lbox_zones(info), { spacing = spacing })
 local sim, empty = {}, nil
 print("CA volume fraction [%]   total (Table 8)   upper (Table 8)   lower (Table 8)")

@@ -95,8 +95,7 @@ else
                       mm(r[5], "%.2f")))
 end
 print(string.format("%d steps; wall time %.1f s", result.steps, result.wall_time))
-print(string.format("heights [mm]  I %s  II %s  III %s  IV %s (--: no concrete at the probe)", mm(h[1]), mm(h[2]), mm(h[3]),
-                    mm(h[4])))
+print("heights [mm]  " .. lbox.heights_text(h) .. " (--: no concrete at the probe)")
 print(string.format("front %.1f mm (the furthest particle along x)", scene:flow_front{ axis = "x", sign = 1 } * 1000))
 for _, z in ipairs(lbox.zones(scene, info)) do
   print(string.format("zone %s: height %.1f mm, particles upper %d lower %d", z.name, z.height * 1000, z.upper, z.lower))

@@ -61,7 +61,7 @@ local r2 = scene:run{ t_end = r1.time + t_flow, output = out, every = 0.25, stag
 local h = lbox.heights(scene, info)
 print(string.format("flow: %d steps, stopped (%s) at t = %.2f s, %.2f s after the gate opened", r2.steps, r2.stop_reason,
                     r2.time, r2.time - r1.time))
-print(string.format("heights [mm]  I %.1f  II %.1f  III %.1f  IV %.1f", h[1] * 1000, h[2] * 1000, h[3] * 1000, h[4] * 1000))
+print("heights [mm]  " .. lbox.heights_text(h))
 for _, z in ipairs(lbox.zones(scene, info)) do
   print(string.format("zone %s: height %.1f mm, particles upper %d lower %d", z.name, z.height * 1000, z.upper, z.lower))
 end

@@ -137,6 +137,17 @@ function M.heights(scene, info)
   return h
 end
 
+-- The heights of M.heights as printed text, mm: "I 265.3  II 208.2  III 80.3  IV --", where "--"
+-- is a probe with no concrete at it yet (M.heights gives NaN there).
+function M.heights_text(h)
+  local out = {}
+  for k, name in ipairs({ "I", "II", "III", "IV" }) do
+    local x = h[k]
+    out[k] = name .. " " .. ((x == nil or x ~= x) and "--" or string.format("%.1f", x * 1000))
+  end
+  return table.concat(out, "  ")
+end
+
 -- Per zone: particle count in the upper and lower layer (split at half the zone's mean height),
 -- and the mean of `field` there. For SPMP the counts show where the concrete went; with CA
 -- particles (DPMP) the same probe per material gives the CA fraction.
