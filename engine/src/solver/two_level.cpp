@@ -67,20 +67,27 @@ void TwoLevel::setup(const CsrView& A, const Blocks& blocks, const std::vector<i
     std::vector<int> at(m_, -1);
     for (long i = r0; i < r1; ++i) {
       const std::size_t first = out.size();
-      int last = -1;  // the cell of the entry before: runs of columns in one cell skip the marker
+      // A run of columns in one cell (the cell of the entry before) skips the marker and adds in
+      // a register: adding into out[] through memory made each entry wait for the one before
+      // (the set-up took longer than the pressure's matrix products). Same additions, same order.
+      int last = -1;
       std::size_t last_at = 0;
+      double acc = 0;
       for (int e = A.outer[i]; e < A.outer[i + 1]; ++e) {
         const int b = cell[A.inner[e]];
         if (b != last) {
+          if (last >= 0) out[last_at].second = acc;
           if (at[b] < 0) {
             at[b] = static_cast<int>(out.size());
             out.emplace_back(b, 0.0);
           }
           last = b;
           last_at = static_cast<std::size_t>(at[b]);
+          acc = out[last_at].second;
         }
-        out[last_at].second += A.values[e];
+        acc += A.values[e];
       }
+      if (last >= 0) out[last_at].second = acc;
       for (std::size_t q = first; q < out.size(); ++q) at[out[q].first] = -1;
       az_start_[i + 1] = static_cast<int>(out.size() - first);
     }
