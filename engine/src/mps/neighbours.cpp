@@ -29,8 +29,8 @@ void merge_branchless(const std::uint64_t* a, const std::uint64_t* ae, const std
 }
 
 // Sorts v by merging its ascending runs pairwise (natural merge sort), or by insertion when it is
-// nearly sorted. A particle's candidates come
-// cell by cell, each cell's in index order, so a list is a series of ascending runs: this costs
+// nearly sorted. A tile's candidates come
+// cell by cell, each cell's in index order, so they are a series of ascending runs: this costs
 // n log(runs), where std::sort's final insertion pass moved entries one slot at a time (a quarter
 // of the build in perf; the 10 mm L-box's build 1.24 times faster on 1 thread with this).
 void sort_runs(std::vector<std::uint64_t>& v, std::vector<std::uint64_t>& scratch, std::vector<std::size_t>& runs) {
@@ -228,13 +228,11 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
     }
     return s;
   };
-  // Each thread takes a contiguous block of tiles and appends their particles' lists to its own
-  // buffer, which then holds them (start and count per particle, and the buffer's number in
+  // Each thread takes tiles a few at a time (below) and appends their particles' lists to its
+  // own buffer, which then holds them (start and count per particle, and the buffer's number in
   // owner_; no copy into one array: that copy doubled the lists' memory, about 600 bytes per
-  // particle in 3D). The blocks are cut so that each holds the same number of lists to build, not
-  // of tiles or particles (a scene's particles come in runs of one kind, and halves by index had
-  // given one thread every fluid list). A second pass, if asked, gives lists to the `second`
-  // particles that turned up in a first-pass list, cut the same way.
+  // particle in 3D). A second pass, if asked, gives lists to the `second` particles that turned
+  // up in a first-pass list, the same way.
   int nthreads = 1;
 #ifdef _OPENMP
   nthreads = omp_get_max_threads();
