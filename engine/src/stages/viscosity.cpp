@@ -49,14 +49,8 @@ void Scene::Impl::compute_predictor() {
   }
 }
 
-// (rho_i/dt)(u*_i - u_i) - [div(eta grad u*)]_i = rho_i (g + f) + slip forces; one matrix, three
-// right-hand sides. Pair viscosity by the two-phase rule (harmonic mean between free particles);
-// boundary neighbours of no-slip walls carry the wall velocity into the right-hand side (not
-// through a wall: occluded pairs, the far face of a thin wall, are left out);
-// free-slip and Murata walls stay out of the Laplacian, a Murata wall acting through its slip
-// stress (Eq. 18) on the first fluid row instead. No-slip bars act through the bar term of their
-// geometry (scc/mps/bar.hpp), not through their particles.
-// max over the rows of sum_{j != i} |a_ij| / a_ii (0 for an empty matrix; every diagonal > 0).
+// max over the rows of sum_{j != i} |a_ij| / a_ii: 0 for an empty matrix, 1 (not dominant) for a
+// row without a positive diagonal.
 double Scene::Impl::diagonal_share(const solver::SparseMatrix& A) const {
   const long m = A.rows();
   const int* outer = A.outerIndexPtr();
@@ -75,6 +69,13 @@ double Scene::Impl::diagonal_share(const solver::SparseMatrix& A) const {
   return worst;
 }
 
+// (rho_i/dt)(u*_i - u_i) - [div(eta grad u*)]_i = rho_i (g + f) + slip forces; one matrix, three
+// right-hand sides. Pair viscosity by the two-phase rule (harmonic mean between free particles);
+// boundary neighbours of no-slip walls carry the wall velocity into the right-hand side (not
+// through a wall: occluded pairs, the far face of a thin wall, are left out);
+// free-slip and Murata walls stay out of the Laplacian, a Murata wall acting through its slip
+// stress (Eq. 18) on the first fluid row instead. No-slip bars act through the bar term of their
+// geometry (scc/mps/bar.hpp), not through their particles.
 int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
   const double l0 = def.spacing;
   const double re = def.re_laplacian * l0;
@@ -214,7 +215,9 @@ int Scene::Impl::solve_viscosity(double dt, StepReport& rep) {
   // the two-level set-up (A Z, the coarse Cholesky) would cost more than the solve. Measured
   // (session 24): the 59k water dam break 8.4e-5; concrete No. 1's L-box 0.996 at 25 mm and
   // 0.998 at 10 mm (its pre-yield rows), which keeps it.
-  solver.set_coarse_cells(diagonal_share(A) < def.coarse_dominance ? std::vector<int>{} : coarse_cells(rows));
+  std::vector<int> cells = coarse_cells(rows);
+  if (!cells.empty() && diagonal_share(A) < def.coarse_dominance) cells.clear();
+  solver.set_coarse_cells(std::move(cells));
   const auto res = solver.solve(A, B, X, "viscosity");
   rep.viscosity_iterations = res.iterations;
   rep.viscosity_residual = res.residual;
