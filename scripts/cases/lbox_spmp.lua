@@ -73,11 +73,7 @@ local result = scene:run{
              } },
 }
 local h = lbox.heights(scene, info)
--- m -> mm, "--" for a value that is not there (nil or nan)
-local function mm(x, fmt)
-  if x == nil or x ~= x then return "--" end
-  return string.format(fmt or "%.1f", x * 1000)
-end
+local mm = lbox.mm_text
 if result.stop_reason == "steady" then
   print(string.format("flow stopped at t = %.2f s (front and heights below %.3g m/s over %.3g s); run ended at %.2f s",
                       result.steady_since, rest_speed, rest_window, result.time))

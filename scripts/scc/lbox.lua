@@ -137,14 +137,17 @@ function M.heights(scene, info)
   return h
 end
 
--- The heights of M.heights as printed text, mm: "I 265.3  II 208.2  III 80.3  IV --", where "--"
--- is a probe with no concrete at it yet (M.heights gives NaN there).
+-- A length (m, or a speed in m/s) as printed text in mm (mm/s), format fmt ("%.1f"); "--" for
+-- a value that is not there (nil, or NaN: a probe with no concrete at it yet).
+function M.mm_text(x, fmt)
+  if x == nil or x ~= x then return "--" end
+  return string.format(fmt or "%.1f", x * 1000)
+end
+
+-- The heights of M.heights as printed text, mm: "I 265.3  II 208.2  III 80.3  IV --".
 function M.heights_text(h)
   local out = {}
-  for k, name in ipairs({ "I", "II", "III", "IV" }) do
-    local x = h[k]
-    out[k] = name .. " " .. ((x == nil or x ~= x) and "--" or string.format("%.1f", x * 1000))
-  end
+  for k, name in ipairs({ "I", "II", "III", "IV" }) do out[k] = name .. " " .. M.mm_text(h[k]) end
   return table.concat(out, "  ")
 end
 

@@ -15,10 +15,10 @@ namespace scc::mps {
 namespace {
 // std::merge without a branch on the comparison (the two runs interleave at random, so that branch
 // mispredicts about every second element: half of the build's time in perf before).
-void merge_branchless(const std::uint64_t* a, const std::uint64_t* ae, const std::uint64_t* b, const std::uint64_t* be,
-                      std::uint64_t* out) {
+void merge_branchless(const std::int32_t* a, const std::int32_t* ae, const std::int32_t* b, const std::int32_t* be,
+                      std::int32_t* out) {
   while (a < ae && b < be) {
-    const std::uint64_t x = *a, y = *b;
+    const std::int32_t x = *a, y = *b;
     const bool take_b = y < x;
     *out++ = take_b ? y : x;
     a += !take_b;
@@ -33,7 +33,7 @@ void merge_branchless(const std::uint64_t* a, const std::uint64_t* ae, const std
 // cell by cell, each cell's in index order, so they are a series of ascending runs: this costs
 // n log(runs), where std::sort's final insertion pass moved entries one slot at a time (a quarter
 // of the build in perf; the 10 mm L-box's build 1.24 times faster on 1 thread with this).
-void sort_runs(std::vector<std::uint64_t>& v, std::vector<std::uint64_t>& scratch, std::vector<std::size_t>& runs) {
+void sort_runs(std::vector<std::int32_t>& v, std::vector<std::int32_t>& scratch, std::vector<std::size_t>& runs) {
   const std::size_t n = v.size();
   runs.clear();
   runs.push_back(0);
@@ -46,7 +46,7 @@ void sort_runs(std::vector<std::uint64_t>& v, std::vector<std::uint64_t>& scratc
   if (descents == 0) return;
   if (8 * descents <= n) {
     for (std::size_t k = 1; k < n; ++k) {
-      const std::uint64_t x = v[k];
+      const std::int32_t x = v[k];
       std::size_t m = k;
       for (; m > 0 && v[m - 1] > x; --m) v[m] = v[m - 1];
       v[m] = x;
@@ -292,17 +292,16 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
       th = omp_get_thread_num();
 #endif
       auto& b = buf[th];
-      std::vector<std::uint64_t> cand, scratch;
+      std::vector<std::int32_t> cj, scratch, out, out_near;  // cj: the tile's candidates
       std::vector<std::size_t> runs;
       std::vector<double> cx, cy, cz;
-      std::vector<std::int32_t> cj, out, out_near;
       std::vector<double> dist2;
 #pragma omp for schedule(dynamic, 8)
       for (long q = 0; q < nbusy; ++q) {
         const long t = busy[q];
         const int tc[3] = {int(t % tdims[0]) * T, int((t / tdims[0]) % tdims[1]) * T, int(t / (long(tdims[0]) * tdims[1])) * T};
         const Span sx = span_of(0, tc[0]), sy = span_of(1, tc[1]), sz = span_of(2, tc[2]);
-        cand.clear();
+        cj.clear();
         for (int a = 0; a < sz.n; ++a) {
           for (int c = 0; c < sy.n; ++c) {
             const double gzy = sz.gap2[a] + sy.gap2[c];
@@ -316,27 +315,25 @@ void NeighbourList::build(std::span<const Vec3> pos, std::span<const std::uint8_
               while (xb >= xa && gzy + sx.gap2[xb] >= r2) --xb;
               if (xa > xb) continue;
               for (std::int32_t s = cell_start_[row + sx.cell[xa]]; s < cell_start_[row + sx.cell[xb] + 1]; ++s)
-                cand.push_back(static_cast<std::uint64_t>(sorted_[s]));
+                cj.push_back(sorted_[s]);
               continue;
             }
             for (int e = 0; e < sx.n; ++e)
               for (std::int32_t s = cell_start_[row + sx.cell[e]]; s < cell_start_[row + sx.cell[e] + 1]; ++s)
-                cand.push_back(static_cast<std::uint64_t>(sorted_[s]));
+                cj.push_back(sorted_[s]);
           }
         }
         // Sorted lists: CSR matrices need sorted columns; sums do not depend on the cell layout.
-        sort_runs(cand, scratch, runs);
-        const std::size_t m = cand.size();
+        sort_runs(cj, scratch, runs);
+        const std::size_t m = cj.size();
         cx.resize(m);
         cy.resize(m);
         cz.resize(m);
-        cj.resize(m);
         out.resize(m);
         out_near.resize(m);
         dist2.resize(m);
         for (std::size_t k = 0; k < m; ++k) {
-          cj[k] = static_cast<std::int32_t>(cand[k]);
-          const Vec3& q = pos[cand[k]];
+          const Vec3& q = pos[cj[k]];
           cx[k] = q[0];
           cy[k] = q[1];
           cz[k] = q[2];
